@@ -243,6 +243,17 @@ static void apply_pulses(const run_context *c, double t, double h, rs_body_state
     }
 }
 
+/* The record's velocity change over its duration, on its own t, n and l. */
+static void book_net_change(rs_impact_record *rec)
+{
+    double dv[3], dw[3];
+    rs_sub(rec->velocity_after, rec->velocity_before, dv);
+    rs_sub(rec->angular_velocity_after, rec->angular_velocity_before, dw);
+    rec->net_change = (rs_roll_plane_velocity){rs_dot(dv, rec->ground_direction),
+                                               rs_dot(dv, rec->normal),
+                                               rs_dot(dw, rec->roll_axis)};
+}
+
 /* Books the pulses' work of an accepted step against their impacts, and drops finished ones. */
 static void accept_pulses(run_context *c, const double work[MAX_PULSES], const rs_body_state *s)
 {
@@ -251,15 +262,17 @@ static void accept_pulses(run_context *c, const double work[MAX_PULSES], const r
         rs_impact_record *rec = &c->run->impacts[c->pulses[i].impact];
         rec->energy_dissipated -= work[i];
         c->run->outcome.energy_impacts -= work[i];
-        if (c->pulses[i].end > s->time + 1e-12) {
+        if (c->pulses[i].end > s->time + 1e-9) {
             c->pulses[kept++] = c->pulses[i];
             continue;
         }
-        /* Nothing but gravity acted since the end (no contacts during the step that held it). */
+        /* Nothing but gravity acted since the end: a flight step's remainder (contact steps
+         * end where a pulse does). */
         memcpy(rec->velocity_after, s->velocity, sizeof rec->velocity_after);
         rec->velocity_after[2] += c->gravity * (s->time - c->pulses[i].end);
         memcpy(rec->angular_velocity_after, s->angular_velocity, sizeof s->angular_velocity);
-        rec->completed = !c->pulses[i].disturbed;
+        rec->undisturbed = !c->pulses[i].disturbed;
+        book_net_change(rec);
     }
     c->pulse_count = kept;
 }
@@ -611,7 +624,8 @@ static bool try_impact(run_context *c, int part, rs_body_state *s, const rs_grou
         memcpy(rec.velocity_after, s->velocity, sizeof rec.velocity_after);
         rec.velocity_after[2] -= c->gravity * dt;
         memcpy(rec.angular_velocity_after, s->angular_velocity, sizeof rec.angular_velocity_after);
-        rec.completed = true;
+        rec.undisturbed = true;
+        book_net_change(&rec);
     } else {
         c->pulses[c->pulse_count++] = pulse;
     }
@@ -795,7 +809,6 @@ static void impacts_in_contact(run_context *c, rs_body_state *s)
 /* One step of sustained contact from s. */
 static void contact_step(run_context *c, rs_body_state *s, double h, double work[MAX_PULSES])
 {
-    impacts_in_contact(c, s);
     set_state(c, s);
     rs_part_pose pose;
     pose_of(s, &pose);
@@ -865,6 +878,29 @@ static int add_sample(run_context *c, const rs_body_state *s, double roll, bool 
 
 /* Samples at the trajectory rate between a and b: positions on the parabola in flight (exact)
  * or linear in contact, orientation by normalised linear quaternion blend, rates linear. */
+/* The impacts' share of a flight from `from` to t: what their constant rates added to the
+ * velocity, the angular velocity and the position by t (as apply_pulses adds them). */
+static void pulse_motion(const run_context *c, double from, double t, double dv[3], double dw[3],
+                         double dx[3])
+{
+    for (int k = 0; k < 3; k++) dv[k] = dw[k] = dx[k] = 0.0;
+    for (int i = 0; i < c->pulse_count; i++) {
+        const impact_pulse *p = &c->pulses[i];
+        double lo = fmax(from, p->start), hi = fmin(t, p->end), overlap = hi - lo;
+        if (!(overlap > 0.0)) continue;
+        double displacement = 0.5 * overlap * overlap + overlap * (t - hi);
+        for (int k = 0; k < 3; k++) {
+            dv[k] += p->acceleration[k] * overlap;
+            dw[k] += p->angular[k] * overlap;
+            dx[k] += p->acceleration[k] * displacement;
+        }
+    }
+}
+
+/* Samples from a to b at the trajectory rate. In flight, the CG on its parabola with the impacts'
+ * constant-rate share (exact: an impact's samples are where the body was), the angular velocity
+ * between the ends with the impacts' share exact; in contact, between the step's ends. Called
+ * before the step's finished impacts are dropped. */
 static void record_between(run_context *c, const rs_body_state *a, const rs_body_state *b,
                            double roll_a, double roll_b, bool flight)
 {
@@ -882,13 +918,26 @@ static void record_between(run_context *c, const rs_body_state *a, const rs_body
             norm += s.orientation[i] * s.orientation[i];
         }
         for (int i = 0; i < 4; i++) s.orientation[i] /= sqrt(norm);
-        for (int i = 0; i < 3; i++) {
-            s.velocity[i] = (1 - f) * a->velocity[i] + f * b->velocity[i];
-            s.angular_velocity[i] = (1 - f) * a->angular_velocity[i] + f * b->angular_velocity[i];
-            s.position[i] = flight ? a->position[i] + a->velocity[i] * tau
-                                   : (1 - f) * a->position[i] + f * b->position[i];
+        double dv[3] = {0}, dw[3] = {0}, dx[3] = {0}, dw_end[3] = {0}, unused[6];
+        if (flight) {
+            pulse_motion(c, a->time, s.time, dv, dw, dx);
+            pulse_motion(c, a->time, b->time, unused, dw_end, unused + 3);
         }
-        if (flight) s.position[2] -= 0.5 * c->gravity * tau * tau;
+        for (int i = 0; i < 3; i++) {
+            s.angular_velocity[i] = (1 - f) * a->angular_velocity[i] +
+                                    f * (b->angular_velocity[i] - dw_end[i]) + dw[i];
+            if (flight) {
+                s.velocity[i] = a->velocity[i] + dv[i];
+                s.position[i] = a->position[i] + a->velocity[i] * tau + dx[i];
+            } else {
+                s.velocity[i] = (1 - f) * a->velocity[i] + f * b->velocity[i];
+                s.position[i] = (1 - f) * a->position[i] + f * b->position[i];
+            }
+        }
+        if (flight) {
+            s.velocity[2] -= c->gravity * tau;
+            s.position[2] -= 0.5 * c->gravity * tau * tau;
+        }
         add_sample(c, &s, (1 - f) * roll_a + f * roll_b, false);
         c->next_sample_time += period;
     }
@@ -1100,15 +1149,27 @@ static void advance_in_flight(run_context *c, rs_body_state *s)
         else *s = next;
     }
     c->run->outcome.energy_flight_drift += mechanical_energy(c, s) - energy - total_work(c, work);
-    accept_pulses(c, work, s);
     c->run->outcome.steps++;
     track_roll(c, s);
     record_between(c, &previous, s, roll, c->roll, true);
+    accept_pulses(c, work, s);
     if (!touched) return;
     c->run->outcome.max_penetration = fmax(c->run->outcome.max_penetration, touch.depth);
     mark_trip(c, s);
     if (c->run->record_trajectory) add_sample(c, s, c->roll, true);
     if (!try_impact(c, part, s, &touch)) set_mode(c, MODE_CONTACT);
+}
+
+/* The contact step, shortened to end where an impact in progress does, so that the record's
+ * velocity after it is the state at its end (not a step's worth of sustained contact later). */
+static double contact_step_size(const run_context *c, double t)
+{
+    double h = c->set->contact_step;
+    for (int i = 0; i < c->pulse_count; i++) {
+        double left = c->pulses[i].end - t;
+        if (left > 1e-9 && left < h) h = left;
+    }
+    return h;
 }
 
 /* One step of sustained contact; true at rest. */
@@ -1120,7 +1181,12 @@ static bool advance_in_contact(run_context *c, rs_body_state *s, double *rest_ti
     double work[MAX_PULSES] = {0};
     int impact_count = c->run->impact_count;
     mark_trip(c, s);
-    contact_step(c, s, c->set->contact_step, work);
+    impacts_in_contact(c, s);
+    /* The trajectory's impact instant is the state just before it, as in flight. */
+    if (c->run->impact_count > impact_count && c->run->record_trajectory)
+        add_sample(c, &previous, roll, true);
+    double h = contact_step_size(c, s->time);
+    contact_step(c, s, h, work);
     double at_once = 0.0, pulses = total_work(c, work);   /* what impacts did in the step */
     for (int i = impact_count; i < c->run->impact_count; i++)
         at_once += c->run->impacts[i].energy_dissipated;
@@ -1129,15 +1195,13 @@ static bool advance_in_contact(run_context *c, rs_body_state *s, double *rest_ti
     o->steps++;
     track_roll(c, s);
     record_between(c, &previous, s, roll, c->roll, false);
-    if (c->run->impact_count > impact_count && c->run->record_trajectory)
-        add_sample(c, s, c->roll, true);
     if (min_clearance(c, s) > c->set->contact_margin) {
         set_mode(c, MODE_FLIGHT);
         memset(c->touching, 0, sizeof c->touching);
     }
     bool slow = rs_norm(s->velocity) < c->set->rest_speed &&
                 rs_norm(s->angular_velocity) < c->set->rest_rate;
-    *rest_timer = slow ? *rest_timer + c->set->contact_step : 0.0;
+    *rest_timer = slow ? *rest_timer + h : 0.0;
     return *rest_timer >= c->set->rest_hold;
 }
 

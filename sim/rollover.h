@@ -39,7 +39,11 @@ typedef struct rs_impact_record {
     double energy_dissipated;        /* 3-D mechanical energy the impulse removed, J */
     double velocity_before[3], angular_velocity_before[3];   /* world, at first touch */
     double velocity_after[3], angular_velocity_after[3];     /* dt later */
-    bool completed;                  /* the run reached the end of its duration */
+    /* What the body's velocity did over [time, time + dt], projected on t, n and l: the impact's
+     * change, plus that of any part in sustained contact meanwhile, plus the gyroscopic coupling
+     * of the 3-D body. A camera sees this; it equals result.change when undisturbed. */
+    rs_roll_plane_velocity net_change;
+    bool undisturbed;                /* no other part was in contact during it */
 } rs_impact_record;
 
 typedef struct rs_trajectory_sample {

@@ -337,52 +337,39 @@ static void test_gaps_are_reported_not_bridged(void **state)
 
 /* ---- the round trip: a simulated J2114 rollover, analysed --------------------------------
  *
- * The smoothing error the step implies. A centred difference over +-h is the mean velocity over
- * its stencil: (x(t+h) - x(t-h)) / 2h = (1/2h) * integral of v over [t-h, t+h]. In free flight v
- * is linear in time, so the estimate is exact. An impact adds to v a change u(s) that grows from 0
- * at its first touch t0 to the whole change U at t1 = t0 + dt, at a constant rate in rollsim
- * (settings.impulse = spread). A pre-impact stencil that reaches delta_i into the impact already
- * holds (1/2h) * integral over [t0, t0 + delta_i] of U (s - t0) / dt = U delta_i^2 / (4 h dt) of
- * the change, and a post-impact stencil that starts delta_f before t1 still misses
- * U delta_f^2 / (4 h dt). So
- *     |measured change - simulated change| <= |U| (delta_i^2 + delta_f^2) / (4 h dt)
- * with U = dVy, dw, and dVz + g dt for the vertical (the whole impulse per mass). analyze ends
- * the pre-impact stencil at the window's first sample and starts the post-impact one at its last
- * (one step outside the window), so delta_i = max(0, window start - t0) and delta_f =
- * max(0, t1 - window end): a window that starts before and ends after the impact captures the
- * whole change. The detected windows (F_vertical/W > 1.5, the force smoothed over +-2h) start
- * late when an impact's force is not well above twice the threshold; the windows given by
- * --impact here are the log's own [t0, t1], snapped to the 1 ms samples (delta <= 1 ms, a bound
- * of 1e-4 |U|).
+ * What is compared. For each impact the log holds the model's dV's and the net change of the
+ * body's velocity over the impact's [t0, t1 = t0 + dt] (net_change: the impact's own, and that of
+ * any part in sustained contact meanwhile, as at a trip where the far side's wheels join in). A
+ * camera sees the net change, so that is the reference; where nothing else acted the two are the
+ * same (tests/test_sequence.c checks both).
  *
- * Three more terms, all the simulator's. Its CSV holds positions to 1 um and angles to 1e-4
- * deg (1e-4 m/s and 0.01 deg/s over 2h = 80 ms). In sustained contact (any part within
- * settings.contact_margin, as just after most impacts) its positions come from ODE's
- * semi-implicit Euler step, x += v_new h_c, which moves them with a vertical velocity g h_c / 2
- * below the velocity it records (0.049 m/s at contact_step = 10 ms; half that at 5 ms), and a
- * camera would see the positions. And the positions it samples during an impact follow the
- * parabola of their flight step's start (sim/rollover.c, record_between: the impulse's
- * acceleration a = U / dt shows only at the step's end), so a sample inside an impact lags by up
- * to a h_f^2 / 2 (h_f = flight_step, 5 ms) and a stencil that ends inside one is off by up to
- * a h_f^2 / (4 h). Angles are interpolated between the steps' ends, a chord error of hundredths
- * of a degree per second over 80 ms; w is the rate of the roll angle, the log's w = omega . l,
- * and the two differ by terms of pitch times yaw rate, also hundredths: 0.25 deg/s is allowed.
+ * The smoothing error the step implies. analyze takes the velocity before an impact as the
+ * centred difference (x(pre + h) - x(pre - h)) / 2h, pre + h being the window's first sample, and
+ * the velocity after as that around post, post - h being its last. A centred difference is the
+ * mean velocity over its stencil [c - h, c + h], so against the velocity at the impact's start
+ * it is off by
+ *     S_pre = |mean over the stencil of (v(s) - v(t0) - g (s - t0))| <= mean of |...|,
+ * and likewise S_post against v(t1). In free flight the departure is zero and the recovery is
+ * exact. It is not zero when the stencil reaches into the impact (a detected window that starts
+ * late holds a share U delta^2 / (4 h dt) of an impact it enters delta after t0, U the change at
+ * rollsim's constant rate), or when sustained contact acts within it (the wheels rolling on after
+ * a wheel impact). Both shrink with the step: the stencils are 2h wide. So the bound is
+ *     |measured dV - net dV| <= S_pre + S_post + the recording terms below,
+ * with the mean of |departure| taken over the trajectory's 1 ms samples (the run's own velocity,
+ * projected as analyze projects: v_y along the heading, v_z, the roll rate), and likewise
+ * |measured v_i - v(t0)| <= S_pre.
  *
- * The log equals what the trajectory did only for an impact nothing else disturbed: rollsim
- * marks one during which sustained contact acted (completed = false), and the margins (the
- * stencils outside the impact) must be in free flight, or the stencils average those other
- * forces in. Those isolated impacts are checked against the log; every measured impact is
- * checked against the trajectory's own recorded velocities at its pre- and post-impact times,
- * where a stencil's mean can differ from the velocity at its centre by no more than the recorded
- * velocity departs from free flight within it. */
-
-#define CONTACT_DRIFT (0.5 * G * 0.010)   /* g h_c / 2 at the scenario's contact_step */
-#define SPEED_RESOLUTION 1e-4
-#define RATE_ALLOWANCE (0.25 * DEGREE)
-/* How far the recorded velocity may depart from free flight in an isolated impact's margins;
- * the log and the trajectory may differ by as much on each side. */
-#define FLIGHT_TOLERANCE 1e-3
-#define FLIGHT_RATE_TOLERANCE (0.05 * DEGREE)
+ * The recording's terms (recording_error below): ODE's semi-implicit contact step, which moves
+ * the pose by the step's end velocity (a lag of h_c / 2 times the change it made: g h_c / 2 =
+ * 0.049 m/s on v_z in the simplest case); the samples interpolated between the steps' ends; and
+ * the CSV's resolution. With them the bound is the smoothing plus what the recording adds, and
+ * where the stencils lie in free flight the recovery is exact to the recording.
+ *
+ * Every logged impact is checked so, with the log's own windows (--impact t0:t1) and with the
+ * windows analyze finds by itself from the vertical force, at the default step (40 ms) and at a
+ * short one (10 ms), where the stencils average less sustained contact in. Every measured window
+ * is also checked against the trajectory's recorded velocities at its pre- and post-impact
+ * times. */
 
 typedef struct round_trip {
     rs_scenario *scenario;
@@ -422,45 +409,121 @@ static void recorded_velocity(const rs_trajectory_sample *s, double v[3])
     v[2] = s->body_rates[0];
 }
 
-static const rs_trajectory_sample *sample_at(const rs_run *run, double time)
+static const rs_trajectory_sample *sample_at(const rs_run *run, double time, bool impact)
 {
     for (int i = 0; i < run->sample_count; i++)
-        if (!run->samples[i].impact && fabs(run->samples[i].time - time) < 1e-7)
+        if (run->samples[i].impact == impact && fabs(run->samples[i].time - time) < 1e-7)
             return &run->samples[i];
     fail_msg("no trajectory sample at %.6f s", time);
     return NULL;
 }
 
-/* How far the recorded velocity departs from free flight through time t within +-h. */
-static void departure_from_flight(const rs_run *run, double t, double h, double departure[3])
+/* The velocity at an impact's start (the recorded state just before the touchdown) or, with
+ * `after`, at its end: that plus the log's net change. */
+static void edge_velocity(const rs_run *run, const rs_impact_record *r, bool after, double v[3])
 {
-    double centre[3], v[3];
-    recorded_velocity(sample_at(run, t), centre);
-    memset(departure, 0, 3 * sizeof *departure);
+    recorded_velocity(sample_at(run, r->time, true), v);
+    if (!after) return;
+    v[0] += r->net_change.ground;
+    v[1] += r->net_change.vertical;
+    v[2] += r->net_change.roll_rate;
+}
+
+/* The smoothing error of the centred difference around `centre` (+-h) against the velocity
+ * v_edge at t_edge: the mean over the stencil (trapezoidal over the 1 ms samples) of
+ * |v(s) - v_edge - g (s - t_edge)|, per component (v_y, v_z, w). */
+static void smoothing_error(const rs_run *run, double centre, double h, double t_edge,
+                            const double v_edge[3], double error[3])
+{
+    double weight = 0.0, v[3];
+    memset(error, 0, 3 * sizeof *error);
     for (int i = 0; i < run->sample_count; i++) {
         const rs_trajectory_sample *s = &run->samples[i];
-        if (s->impact || s->time < t - h - 1e-9 || s->time > t + h + 1e-9) continue;
+        if (s->impact || s->time < centre - h - 1e-9 || s->time > centre + h + 1e-9) continue;
+        double w = fabs(fabs(s->time - centre) - h) < 1e-9 ? 0.5 : 1.0;
         recorded_velocity(s, v);
-        v[1] += G * (s->time - t);   /* free flight's own change */
-        for (int c = 0; c < 3; c++) departure[c] = fmax(departure[c], fabs(v[c] - centre[c]));
+        v[1] += G * (s->time - t_edge);   /* free flight's own change */
+        for (int c = 0; c < 3; c++) error[c] += w * fabs(v[c] - v_edge[c]);
+        weight += w;
+    }
+    assert_true(weight > 1.0);
+    for (int c = 0; c < 3; c++) error[c] /= weight;
+}
+
+/* The impacts' own rate of change at time t (the model's dV's at rollsim's constant rate,
+ * the vertical with the gravity impulse): v_y, v_z, w. */
+static void pulse_rate(const rs_run *run, double t, double rate[3])
+{
+    memset(rate, 0, 3 * sizeof *rate);
+    for (int i = 0; i < run->impact_count; i++) {
+        const rs_impact_record *r = &run->impacts[i];
+        double dt = r->model.contact.duration;
+        if (!(t > r->time && t <= r->time + dt)) continue;
+        rate[0] += r->result.change.ground / dt;
+        rate[1] += (r->result.change.vertical + G * dt) / dt;
+        rate[2] += r->result.change.roll_rate / dt;
     }
 }
 
-/* Nothing but gravity between from and to: the recorded velocities say so. */
-static bool in_free_flight(const rs_run *run, double from, double to)
+/* What the recording adds to a stencil's error, per component:
+ * - In sustained contact, ODE's semi-implicit step moves the pose by the step's end velocity,
+ *   x += v_new h_c, not by the mean, so the positions (and angles) fall behind the integral of
+ *   the recorded velocity by h_c / 2 times the change ODE made (everything but the impacts,
+ *   which rollsim adds with their exact displacement): between the ends of a stencil by
+ *   (h_c / 2) dv_ode, and a difference over 2h is off by h_c dv_ode / (4h). Not knowing which
+ *   samples were in contact, it is bounded by summing |dv - dv_impacts| over every 1 ms sample of
+ *   the stencil and one contact step beyond each end (for the end's step, whose interpolated
+ *   pose departs from the lag's line by at most |dv_step| h_c / 8). In flight that sum is g 2h
+ *   on v_z, so g h_c / 2 (0.049 m/s) is always allowed there, 0 on v_y.
+ * - Between the steps' ends the samples are interpolated: positions exactly on the flight's
+ *   parabola with the impacts' share, but the pose of an impact's contact step along a chord,
+ *   and the angles of any step whose end the impact's angular rate had not turned yet: a stencil
+ *   end inside an impact is off by up to a h_s^2 / 2 (h_s the larger of flight_step and
+ *   contact_step / 2), a = U / dt, which the difference over 2h turns into a h_s^2 / (4h).
+ * - The CSV's resolution: positions to 1 um and angles to 1e-4 deg (1e-4 m/s, 0.01 deg/s), and
+ *   the roll rate analyze measures is that of the roll angle, the log's w = omega . l: they
+ *   differ by terms of pitch times yaw rate, hundredths of a degree per second: 0.25 deg/s. */
+static void recording_error(const rs_run *run, double centre, double h, const rs_sim_settings *set,
+                            double error[3])
 {
-    const rs_trajectory_sample *first = NULL;
+    const double resolution[3] = {1e-4, 1e-4, 0.25 * DEGREE};
+    double h_c = set->contact_step, h_s = fmax(set->flight_step, 0.5 * set->contact_step);
+    double sum[3] = {0}, v[3], previous[3], rate[3];
+    const rs_trajectory_sample *last = NULL;
     for (int i = 0; i < run->sample_count; i++) {
         const rs_trajectory_sample *s = &run->samples[i];
-        if (s->impact || s->time < from || s->time > to) continue;
-        if (!first) { first = s; continue; }
-        double fall = first->velocity[2] - G * (s->time - first->time);
-        if (fabs(s->velocity[0] - first->velocity[0]) > FLIGHT_TOLERANCE ||
-            fabs(s->velocity[2] - fall) > FLIGHT_TOLERANCE ||
-            fabs(s->body_rates[0] - first->body_rates[0]) > FLIGHT_RATE_TOLERANCE)
-            return false;
+        if (s->time < centre - h - h_c - 1e-9 || s->time > centre + h + h_c + 1e-9) continue;
+        recorded_velocity(s, v);
+        if (last) {
+            pulse_rate(run, s->time, rate);
+            double span = s->time - last->time;
+            for (int c = 0; c < 3; c++) sum[c] += fabs(v[c] - previous[c] - rate[c] * span);
+        }
+        memcpy(previous, v, sizeof previous);
+        last = s;
     }
-    return first != NULL;
+    for (int c = 0; c < 3; c++) error[c] = resolution[c] + h_c * sum[c] / (4.0 * h);
+    for (int end = -1; end <= 1; end += 2) {
+        double t = centre + end * h;
+        for (int i = 0; i < run->impact_count; i++) {
+            const rs_impact_record *r = &run->impacts[i];
+            double dt = r->model.contact.duration;
+            if (!(t > r->time && t < r->time + dt)) continue;
+            const double change[3] = {r->net_change.ground, r->net_change.vertical + G * dt,
+                                      r->net_change.roll_rate};
+            for (int c = 0; c < 3; c++) error[c] += fabs(change[c]) / dt * h_s * h_s / (4.0 * h);
+        }
+    }
+}
+
+/* A stencil's whole bound against v_edge at t_edge: smoothing and recording. */
+static void stencil_bound(const round_trip *rt, double centre, double h, double t_edge,
+                          const double v_edge[3], double bound[3], double smoothing[3])
+{
+    double recording[3];
+    smoothing_error(&rt->run, centre, h, t_edge, v_edge, smoothing);
+    recording_error(&rt->run, centre, h, &rt->scenario->settings, recording);
+    for (int c = 0; c < 3; c++) bound[c] = smoothing[c] + recording[c];
 }
 
 static void expect_within(const char *what, const char *where, double measured, double reference,
@@ -474,93 +537,64 @@ static void expect_within(const char *what, const char *where, double measured, 
                  measured / scale, reference / scale, bound / scale);
 }
 
-/* Every measured change against the trajectory's recorded velocities at pre_time, post_time. */
-static void check_against_trajectory(const rs_run *run, const cJSON *m, double step)
+/* Every measured change against the trajectory's recorded velocities at pre_time, post_time:
+ * a stencil's mean differs from the velocity at its centre by no more than the mean departure
+ * within it, plus the recording's terms. */
+static void check_against_trajectory(const round_trip *rt, const cJSON *m, double step)
 {
     static const char *const names[3] = {"dVy", "dVz", "dw"}, *const keys[3] = {"dvy", "dvz", "dw"};
-    static const double allowance[3] = {SPEED_RESOLUTION, SPEED_RESOLUTION + CONTACT_DRIFT,
-                                        RATE_ALLOWANCE};
     double pre = number(m, "pre_time"), post = number(m, "post_time");
-    double before[3], after[3], departure_pre[3], departure_post[3];
-    recorded_velocity(sample_at(run, pre), before);
-    recorded_velocity(sample_at(run, post), after);
-    departure_from_flight(run, pre, step, departure_pre);
-    departure_from_flight(run, post, step, departure_post);
+    double before[3], after[3], bound_pre[3], bound_post[3], unused[3];
+    recorded_velocity(sample_at(&rt->run, pre, false), before);
+    recorded_velocity(sample_at(&rt->run, post, false), after);
+    stencil_bound(rt, pre, step, pre, before, bound_pre, unused);
+    stencil_bound(rt, post, step, post, after, bound_post, unused);
     char where[48];
     snprintf(where, sizeof where, "trajectory %.3f-%.3f s", pre, post);
     for (int c = 0; c < 3; c++)
         expect_within(names[c], where, number(m, keys[c]), after[c] - before[c],
-                      departure_pre[c] + departure_post[c] + allowance[c], c == 2 ? DEGREE : 1.0);
+                      bound_pre[c] + bound_post[c], c == 2 ? DEGREE : 1.0);
 }
 
-/* What a stencil whose inner end lies delta inside an impact gets wrong: the change it holds or
- * misses, U delta^2 / (4 h dt), and for positions the recording lag there, (U / dt) h_f^2 / (4 h).
- * flight_step 0 for angles. */
-static double edge_error(double change, double delta, double step, double dt, double flight_step)
-{
-    if (!(delta > 0.0)) return 0.0;
-    return fabs(change) * (delta * delta + flight_step * flight_step) / (4.0 * step * dt);
-}
+/* How a measured impact compares with its logged one: the bound on each change, and how much
+ * of it is the smoothing. */
+typedef struct log_check {
+    double smoothing[3];         /* S_pre + S_post on dVy, dVz, dw */
+} log_check;
 
-typedef struct impact_edges {
-    double delta_i, delta_f, step, dt, flight_step;
-} impact_edges;
-
-static impact_edges edges_of(const rs_impact_record *r, const cJSON *m, double step,
-                             double flight_step)
+/* A measured impact against the log: the net changes and the velocities before. */
+static log_check check_against_log(const round_trip *rt, const rs_impact_record *r,
+                                   const cJSON *m, int impact, double step)
 {
-    double t1 = r->time + r->model.contact.duration;
-    return (impact_edges){fmax(0.0, number(m, "window_start") - r->time),
-                          fmax(0.0, t1 - number(m, "window_end")), step,
-                          r->model.contact.duration, flight_step};
-}
-
-/* Both edges: the bound on a change. */
-static double smear(double change, const impact_edges *e, bool position)
-{
-    double h_f = position ? e->flight_step : 0.0;
-    return edge_error(change, e->delta_i, e->step, e->dt, h_f) +
-           edge_error(change, e->delta_f, e->step, e->dt, h_f);
-}
-
-/* The first edge: the bound on a velocity before. */
-static double pre_smear(double change, const impact_edges *e, bool position)
-{
-    return edge_error(change, e->delta_i, e->step, e->dt, position ? e->flight_step : 0.0);
-}
-
-/* An isolated impact against the log: the changes, and the velocities before it. */
-static void check_against_log(const rs_impact_record *r, const cJSON *m, int impact,
-                              const impact_edges *e)
-{
-    double span = number(m, "post_time") - number(m, "pre_time"), dt = r->model.contact.duration;
-    const rs_roll_plane_velocity *change = &r->result.change, *before = &r->model.before;
-    double vertical_impulse = change->vertical + G * dt;
+    double pre = number(m, "pre_time"), post = number(m, "post_time"), span = post - pre;
+    double dt = r->model.contact.duration, t1 = r->time + dt;
+    double v0[3], v1[3], b_pre[3], b_post[3], s_pre[3], s_post[3];
+    edge_velocity(&rt->run, r, false, v0);
+    edge_velocity(&rt->run, r, true, v1);
+    stencil_bound(rt, pre, step, r->time, v0, b_pre, s_pre);
+    stencil_bound(rt, post, step, t1, v1, b_post, s_post);
+    const rs_roll_plane_velocity *net = &r->net_change, *before = &r->model.before;
     char where[48];
     snprintf(where, sizeof where, "log impact %d", impact);
-    const double speed_terms = SPEED_RESOLUTION + 2.0 * FLIGHT_TOLERANCE;
-    const double rate_terms = RATE_ALLOWANCE + 2.0 * FLIGHT_RATE_TOLERANCE;
-    expect_within("dVy", where, number(m, "dvy"), change->ground,
-                  smear(change->ground, e, true) + speed_terms, 1.0);
-    expect_within("dVz", where, number(m, "dvz"), change->vertical - G * (span - dt),
-                  smear(vertical_impulse, e, true) + CONTACT_DRIFT + speed_terms, 1.0);
-    expect_within("dw", where, number(m, "dw"), change->roll_rate,
-                  smear(change->roll_rate, e, false) + rate_terms, DEGREE);
-    expect_within("vy_i", where, number(m, "vy_i"), before->ground,
-                  pre_smear(change->ground, e, true) + speed_terms, 1.0);
-    expect_within("vz_i", where, number(m, "vz_i"),
-                  before->vertical - G * (number(m, "pre_time") - r->time),
-                  pre_smear(vertical_impulse, e, true) + CONTACT_DRIFT + speed_terms, 1.0);
-    expect_within("w_i", where, number(m, "w_i"), before->roll_rate,
-                  pre_smear(change->roll_rate, e, false) + rate_terms, DEGREE);
+    expect_within("dVy", where, number(m, "dvy"), net->ground, b_pre[0] + b_post[0], 1.0);
+    expect_within("dVz", where, number(m, "dvz"), net->vertical - G * (span - dt),
+                  b_pre[1] + b_post[1], 1.0);
+    expect_within("dw", where, number(m, "dw"), net->roll_rate, b_pre[2] + b_post[2], DEGREE);
+    expect_within("vy_i", where, number(m, "vy_i"), before->ground, b_pre[0], 1.0);
+    expect_within("vz_i", where, number(m, "vz_i"), before->vertical - G * (pre - r->time),
+                  b_pre[1], 1.0);
+    expect_within("w_i", where, number(m, "w_i"), before->roll_rate, b_pre[2], DEGREE);
+    log_check result;
+    for (int c = 0; c < 3; c++) result.smoothing[c] = s_pre[c] + s_post[c];
+    return result;
 }
 
-static cJSON *analyze_json(const round_trip *rt, const char *const *extra)
+static cJSON *analyze_json(const round_trip *rt, const char *step, const char *const *extra)
 {
     const char *args[48] = {"analyze", rt->trajectory, "--json", "--vehicle", FORD_SUV,
                             "--position-uncertainty", "1cm", "--angle-uncertainty", "1deg",
-                            "--compare", rt->run_dir};
-    int n = 11;
+                            "--compare", rt->run_dir, "--step", step};
+    int n = 13;
     for (const char *const *e = extra; *e && n < 46; e++) args[n++] = *e;
     args[n] = NULL;
     cli_run run = run_cli(args);
@@ -575,104 +609,119 @@ static const rs_impact_record *record_at(const rs_run *run, double time, int *in
 {
     for (int i = 0; i < run->impact_count; i++)
         if (fabs(run->impacts[i].time - time) < 1e-5) {
-            *index = i + 1;
+            *index = i;
             return &run->impacts[i];
         }
     fail_msg("no logged impact at %.6f s", time);
     return NULL;
 }
 
-/* Checks every measured impact against the trajectory and the isolated ones against the log;
- * returns how many were isolated. */
-static int check_impacts(const round_trip *rt, const cJSON *json, const char *how)
+/* What one analysis found: which logged impacts it measured, and how many of those the
+ * stencils saw in free flight (smoothing under 1 mm/s and 0.1 deg/s). */
+typedef struct round_trip_tally {
+    int measured, free_flight;
+    bool seen[64];
+} round_trip_tally;
+
+/* Checks every measured impact against the trajectory and, where one is logged, the log. */
+static round_trip_tally check_impacts(const round_trip *rt, const cJSON *json, const char *how)
 {
     const cJSON *impacts = cJSON_GetObjectItemCaseSensitive(json, "impacts"), *m;
     double step = number(json, "step");
-    int isolated = 0;
-    print_message("%s:\n", how);
+    round_trip_tally tally = {0};
+    print_message("%s, step %.0f ms:\n", how, 1000.0 * step);
     cJSON_ArrayForEach(m, impacts) {
         const cJSON *sim = cJSON_GetObjectItemCaseSensitive(m, "simulated");
         print_message("  window %.3f-%.3f s\n", number(m, "window_start"), number(m, "window_end"));
-        check_against_trajectory(&rt->run, m, step);
+        check_against_trajectory(rt, m, step);
         if (!cJSON_IsObject(sim)) {
             print_message("    no logged impact overlaps it (sustained contact above 1.5 W)\n");
             continue;
         }
-        int index;
+        int index = -1;
         const rs_impact_record *r = record_at(&rt->run, number(sim, "time"), &index);
-        double t1 = r->time + r->model.contact.duration;
-        bool free_margins = in_free_flight(&rt->run, number(m, "pre_time") - step, r->time) &&
-                            in_free_flight(&rt->run, t1, number(m, "post_time") + step);
-        /* --compare refers the simulation to the measured times as its help says. */
+        /* --compare sets the net change beside the measurement, referred as its help says. */
         double span = number(m, "post_time") - number(m, "pre_time");
         assert_close(number(sim, "dvz"),
-                     r->result.change.vertical - G * (span - r->model.contact.duration), 1e-3);
-        if (!r->completed || !free_margins) {
-            print_message("    logged impact %d at %.3f s not isolated (%s): log dVy %.3f dVz "
-                          "%.3f dw %.1f deg/s\n", index, r->time,
-                          r->completed ? "other forces in the margins"
-                                       : "sustained contact during it",
-                          r->result.change.ground, r->result.change.vertical,
-                          r->result.change.roll_rate / DEGREE);
-            continue;
-        }
-        impact_edges edges = edges_of(r, m, step, rt->scenario->settings.flight_step);
-        print_message("    window edges inside the impact: %.1f ms after t0, %.1f ms before t1\n",
-                      1000.0 * edges.delta_i, 1000.0 * edges.delta_f);
-        check_against_log(r, m, index, &edges);
-        isolated++;
+                     r->net_change.vertical - G * (span - r->model.contact.duration), 1e-3);
+        assert_close(number(sim, "dw"), r->net_change.roll_rate, 1e-4);   /* rad/s */
+        print_message("    logged impact %d at %.3f s (%s), window edges %+.1f ms from t0, "
+                      "%+.1f ms from t1\n", index + 1, r->time,
+                      r->undisturbed ? "undisturbed" : "sustained contact during it",
+                      1000.0 * (number(m, "window_start") - r->time),
+                      1000.0 * (number(m, "window_end") - r->time - r->model.contact.duration));
+        log_check c = check_against_log(rt, r, m, index + 1, step);
+        assert_false(tally.seen[index]);   /* one window per logged impact */
+        tally.seen[index] = true;
+        tally.measured++;
+        if (c.smoothing[0] < 1e-3 && c.smoothing[1] < 1e-3 && c.smoothing[2] < 0.1 * DEGREE)
+            tally.free_flight++;
     }
-    return isolated;
+    return tally;
 }
 
-/* Analyses the run's trajectory with detected windows and with the log's windows; adds how many
- * impacts were isolated in each. */
-static void round_trip_impacts(const round_trip *rt, int *isolated_detected, int *isolated_given)
+/* The log's windows t0:t1, for --impact. */
+static void log_windows(const rs_run *run, char *windows, size_t size)
 {
-    cJSON *detected = analyze_json(rt, (const char *const[]){NULL});
-    *isolated_detected += check_impacts(rt, detected, "detected windows (F_vertical/W > 1.5)");
-    cJSON_Delete(detected);
-
-    char windows[2048] = "";
     size_t used = 0;
-    for (int i = 0; i < rt->run.impact_count; i++) {
-        const rs_impact_record *r = &rt->run.impacts[i];
-        used += (size_t)snprintf(windows + used, sizeof windows - used, "%s%.6f:%.6fs",
-                                 i ? "," : "", r->time, r->time + r->model.contact.duration);
-        assert_true(used < sizeof windows);
+    windows[0] = '\0';
+    for (int i = 0; i < run->impact_count; i++) {
+        const rs_impact_record *r = &run->impacts[i];
+        used += (size_t)snprintf(windows + used, size - used, "%s%.6f:%.6fs", i ? "," : "",
+                                 r->time, r->time + r->model.contact.duration);
+        assert_true(used < size);
     }
-    cJSON *given = analyze_json(rt, (const char *const[]){"--impact", windows, NULL});
+}
+
+/* Analyses the run's trajectory with detected windows and with the log's windows at a step;
+ * every logged impact must be measured and checked each way. Returns how many of the checks
+ * had their stencils in free flight. */
+static int round_trip_at(const round_trip *rt, const char *step)
+{
+    assert_true(rt->run.impact_count <= 64);
+    cJSON *detected = analyze_json(rt, step, (const char *const[]){NULL});
+    round_trip_tally found = check_impacts(rt, detected, "detected windows (F_vertical/W > 1.5)");
+    cJSON_Delete(detected);
+    assert_int_equal(found.measured, rt->run.impact_count);
+
+    char windows[2048];
+    log_windows(&rt->run, windows, sizeof windows);
+    cJSON *given = analyze_json(rt, step, (const char *const[]){"--impact", windows, NULL});
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(given, "impacts")),
                      rt->run.impact_count);
-    *isolated_given += check_impacts(rt, given, "the log's windows t0:t0+dt by --impact");
+    round_trip_tally logged = check_impacts(rt, given, "the log's windows t0:t0+dt by --impact");
     cJSON_Delete(given);
+    assert_int_equal(logged.measured, rt->run.impact_count);
+    print_message("step %s: %d + %d impacts checked against the log, %d + %d with the stencils "
+                  "in free flight\n", step, found.measured, logged.measured, found.free_flight,
+                  logged.free_flight);
+    return found.free_flight + logged.free_flight;
 }
 
 static void test_round_trip_of_a_simulated_rollover(void **state)
 {
     temp_dir *dir = *state;
     round_trip rt = {0};
-    int detected = 0, given = 0;
+    int free_flight = 0;
     print_message("J2114, Ford SUV, 31 mph (configs/scenarios/j2114-ford-suv.yaml)\n");
     simulate_and_write(dir, NULL, 0, &rt);
     assert_true(rt.run.impact_count >= 3);
-    /* Detected: one window per logged impact here. */
-    cJSON *json = analyze_json(&rt, (const char *const[]){NULL});
-    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(json, "impacts")),
-                     rt.run.impact_count);
-    cJSON_Delete(json);
-    round_trip_impacts(&rt, &detected, &given);
+    free_flight += round_trip_at(&rt, "40ms");
+    free_flight += round_trip_at(&rt, "10ms");
     free_round_trip(&rt);
 
-    /* At 25 mph more of the impacts are isolated. The files are rewritten in place. */
+    /* At 25 mph: more impacts, and one during which the far side's wheels join in. The files
+     * are rewritten in place. */
     print_message("the same at 25 mph\n");
     dir->count -= 2;
     simulate_and_write(dir, (const char *const[]){"launch.speed=25mph"}, 1, &rt);
-    round_trip_impacts(&rt, &detected, &given);
+    assert_true(rt.run.impact_count >= 5);
+    free_flight += round_trip_at(&rt, "40ms");
+    free_flight += round_trip_at(&rt, "10ms");
     free_round_trip(&rt);
-    print_message("isolated impacts checked against the log: %d detected, %d given\n", detected,
-                  given);
-    assert_true(detected >= 1 && given >= 1 && detected + given >= 3);
+    /* Not a bound that is loose everywhere: many recoveries are exact to the recording (19 of
+     * the 44 checks when this was written). */
+    assert_true(free_flight >= 8);
 }
 
 /* ---- the command line: files, units, errors ---------------------------------------------- */

@@ -145,7 +145,33 @@ static rs_scenario *default_scenario(const char *const *sets, int n)
 
 /* Every logged impact: the model recomputed from its logged inputs gives its logged outputs, and
  * dt after the touchdown the body has changed velocity by exactly the model's dVy, dVz (and dw
- * about the roll axis, to the gyroscopic coupling of the 3-D body). */
+ * about the roll axis, to the gyroscopic coupling of the 3-D body). The log's net change is that
+ * change. When other parts joined the impact (sustained contact during it), they did so through
+ * frictionless normal reactions (sim/rollover.c, contact_step): on level ground those push
+ * straight up, so the net dVy is still the model's and the net dVz is no less than the model's. */
+static void check_net_changes(const rs_run *run, int *disturbed)
+{
+    for (int i = 0; i < run->impact_count; i++) {
+        const rs_impact_record *rec = &run->impacts[i];
+        const rs_roll_plane_velocity *net = &rec->net_change, *model = &rec->result.change;
+        double dv[3];
+        rs_sub(rec->velocity_after, rec->velocity_before, dv);
+        assert_close(net->ground, rs_dot(dv, rec->ground_direction), 1e-12);
+        print_message("impact %d at %.3f s %-11s net dVy %7.4f dVz %7.4f dw %8.2f deg/s; model "
+                      "%7.4f %7.4f %8.2f\n", i + 1, rec->time,
+                      rec->undisturbed ? "undisturbed" : "disturbed", net->ground, net->vertical,
+                      net->roll_rate / DEGREE, model->ground, model->vertical,
+                      model->roll_rate / DEGREE);
+        assert_close(net->ground, model->ground, 1e-7);
+        if (rec->undisturbed) {
+            assert_close(net->vertical, model->vertical, 1e-9);
+            continue;
+        }
+        (*disturbed)++;
+        assert_true(net->vertical >= model->vertical - 1e-7);
+    }
+}
+
 static void test_logged_impacts_satisfy_the_model(void **state)
 {
     (void)state;
@@ -153,6 +179,15 @@ static void test_logged_impacts_satisfy_the_model(void **state)
     rs_run run = {0};
     simulate_ok(sc, &run);
     assert_true(run.impact_count >= 2);
+    int disturbed = 0;
+    check_net_changes(&run, &disturbed);
+    rs_scenario *slower = default_scenario((const char *[]){"launch.speed=25mph"}, 1);
+    rs_run other = {0};
+    simulate_ok(slower, &other);
+    check_net_changes(&other, &disturbed);
+    assert_true(disturbed >= 1);   /* the trip, where the far side's wheels join in */
+    rs_run_free(&other);
+    free(slower);
     for (int i = 0; i < run.impact_count; i++) {
         const rs_impact_record *rec = &run.impacts[i];
         rs_impact_result again;
@@ -161,7 +196,7 @@ static void test_logged_impacts_satisfy_the_model(void **state)
         assert_close(rec->result.contact_vertical_after,
                      -rec->model.contact.restitution * rec->result.contact_vertical_before, 1e-12);
         assert_true(fabs(rec->model.contact.impulse_ratio) <= rec->mu_available + 1e-12);
-        if (!rec->completed) continue;
+        if (!rec->undisturbed) continue;
         double dv[3], dw[3];
         rs_sub(rec->velocity_after, rec->velocity_before, dv);
         rs_sub(rec->angular_velocity_after, rec->angular_velocity_before, dw);
@@ -224,7 +259,7 @@ static void test_convergence(void **state)
 
 /* The state hash of the default scenario, stored when the model last changed on purpose: a
  * change here is a change of results (update it only with a note saying why). */
-#define DEFAULT_STATE_HASH 0x6c2c965aadb060bdULL
+#define DEFAULT_STATE_HASH 0x514364db0e9eb282ULL
 
 static void test_determinism(void **state)
 {

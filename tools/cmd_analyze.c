@@ -83,8 +83,10 @@ void rs_help_analyze(FILE *out)
             "dVy, dVz, dw = post - pre (uncertainty sqrt(d_pre^2 + d_post^2)) and the energy loss\n"
             "E_pre - E_post then span the window plus two steps: dVz includes gravity over that\n"
             "span (dt_s in --csv: the dt to give the impact model). With --compare, each measured\n"
-            "impact is set beside the simulated one whose [time, time + dt] overlaps it most,\n"
-            "the simulation referred to the measured pre/post times by free flight (v_z,i by\n"
+            "impact is set beside the simulated one whose [time, time + dt] overlaps it most:\n"
+            "its net change over dt (impacts.csv net_*: the impact's and that of any part in\n"
+            "sustained contact during it, what a camera sees; dE is the model's eq. 5), the\n"
+            "simulation referred to the measured pre/post times by free flight (v_z,i by\n"
             "-g (pre - time), dVz by -g (span - dt)), and the differences are given in units of\n"
             "the measurement uncertainty.\n\n");
     rs_option_value values[ANALYZE_OPTION_COUNT];
@@ -499,9 +501,18 @@ static int read_simulated_impacts(const char *dir, simulated_impacts *sim, char 
         s->before.vertical = sim_cell(&t, p, row, "vz_i", RS_DIM_SPEED, &failed, err, errlen);
         s->before.roll_rate = sim_cell(&t, p, row, "w_i", RS_DIM_ANGULAR_RATE, &failed, err,
                                        errlen);
-        s->change.ground = sim_cell(&t, p, row, "dvy", RS_DIM_SPEED, &failed, err, errlen);
-        s->change.vertical = sim_cell(&t, p, row, "dvz", RS_DIM_SPEED, &failed, err, errlen);
-        s->change.roll_rate = sim_cell(&t, p, row, "dw", RS_DIM_ANGULAR_RATE, &failed, err,
+        /* What the vehicle did over dt (net_*, the impact and any sustained contact during
+         * it), which is what a measurement sees; the model's own dV's in files without it. */
+        double scale;
+        const char *prefix = find_unit_column(&t, "net_dvy", RS_DIM_SPEED, &scale) >= 0 ? "net_"
+                                                                                        : "";
+        char name[16];
+        snprintf(name, sizeof name, "%sdvy", prefix);
+        s->change.ground = sim_cell(&t, p, row, name, RS_DIM_SPEED, &failed, err, errlen);
+        snprintf(name, sizeof name, "%sdvz", prefix);
+        s->change.vertical = sim_cell(&t, p, row, name, RS_DIM_SPEED, &failed, err, errlen);
+        snprintf(name, sizeof name, "%sdw", prefix);
+        s->change.roll_rate = sim_cell(&t, p, row, name, RS_DIM_ANGULAR_RATE, &failed, err,
                                        errlen);
         s->energy_loss = sim_cell(&t, p, row, "de", RS_DIM_ENERGY, &failed, err, errlen);
         const char *label = rs_csv_text(&t, row, rs_csv_column(&t, "impact"));

@@ -132,11 +132,14 @@ void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, rs
             "roll", "phi", "r", "e", "mu", "vy_i", "vz_i", "w_i", "dVy", "dVz", "dw", "dE");
     fprintf(out, "%3s %7s %-12s %7s %7s %7s %5s %6s %7s %7s %7s %7s %7s %8s %8s\n", "", "[s]", "",
             "[deg]", "[deg]", len, "", "", speed, speed, "[deg/s]", speed, speed, "[deg/s]", energy);
+    int disturbed = 0;
     for (int i = 0; i < run->impact_count; i++) {
         const rs_impact_record *r = &run->impacts[i];
         const rs_impact_def *m = &r->model;
-        fprintf(out, "%3d %7.3f %-12.12s %7.1f %7.1f %7.2f %5.2f %6.3f %7.2f %7.2f %7.1f %7.2f %7.2f %8.1f %8.0f\n",
-                i + 1, r->time, sc->vehicle.parts[r->part].name, r->roll_angle * DEG,
+        disturbed += !r->undisturbed;
+        fprintf(out, "%3d%c%7.3f %-12.12s %7.1f %7.1f %7.2f %5.2f %6.3f %7.2f %7.2f %7.1f %7.2f %7.2f %8.1f %8.0f\n",
+                i + 1, r->undisturbed ? ' ' : '*', r->time, sc->vehicle.parts[r->part].name,
+                r->roll_angle * DEG,
                 m->pose.impact_angle * DEG, rs_to_output(m->pose.impact_radius, RS_DIM_LENGTH, u),
                 m->contact.restitution, m->contact.impulse_ratio,
                 rs_to_output(m->before.ground, RS_DIM_SPEED, u),
@@ -144,6 +147,17 @@ void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, rs
                 rs_to_output(r->result.change.ground, RS_DIM_SPEED, u),
                 rs_to_output(r->result.change.vertical, RS_DIM_SPEED, u),
                 r->result.change.roll_rate * DEG, rs_to_output(r->result.energy_loss, RS_DIM_ENERGY, u));
+    }
+    if (disturbed > 0) {
+        fprintf(out, "  * other parts in sustained contact during it; over dt the body changed by\n");
+        for (int i = 0; i < run->impact_count; i++) {
+            const rs_impact_record *r = &run->impacts[i];
+            if (r->undisturbed) continue;
+            fprintf(out, "    impact %d: dVy %.2f, dVz %.2f %s, dw %.1f deg/s (impacts.csv net_*)\n",
+                    i + 1, rs_to_output(r->net_change.ground, RS_DIM_SPEED, u),
+                    rs_to_output(r->net_change.vertical, RS_DIM_SPEED, u), speed,
+                    r->net_change.roll_rate * DEG);
+        }
     }
     const double g = RS_STANDARD_GRAVITY;
     fprintf(out, "\noutcome (%s)\n", rs_run_end_name(o->end));
@@ -222,14 +236,15 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
     fprintf(f, "impact,time_s,part,kind,surface,roll_deg,%s,k_roll_%s,vy_i_%s,vz_i_%s,w_i_degps,"
                "phi_deg,r_%s,e,mu,mu_available,mu_critical,dt_s,dvy_%s,dvz_%s,dw_degps,"
                "vzc_i_%s,vzc_f_%s,vyc_i_%s,vyc_f_%s,pz_%s,py_%s,de_%s,de_pct,de_applied_%s,"
-               "cx_%s,cy_%s,cz_%s\n",
-            m, l, v, v, l, v, v, v, v, v, v, p, p, e, e, x, x, x);
+               "cx_%s,cy_%s,cz_%s,net_dvy_%s,net_dvz_%s,net_dw_degps,undisturbed\n",
+            m, l, v, v, l, v, v, v, v, v, v, p, p, e, e, x, x, x, v, v);
     for (int i = 0; i < run->impact_count; i++) {
         const rs_impact_record *r = &run->impacts[i];
         const rs_impact_def *d = &r->model;
         const rs_impact_result *o = &r->result;
         fprintf(f, "%d,%.6f,%s,%s,%s,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,"
-                   "%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.2f,%.3f,%.2f,%.4f,%.4f,%.4f\n",
+                   "%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.2f,%.3f,%.2f,%.4f,%.4f,%.4f,"
+                   "%.4f,%.4f,%.3f,%d\n",
                 i + 1, r->time, sc->vehicle.parts[r->part].name,
                 rs_part_kind_name(sc->vehicle.parts[r->part].kind), r->surface, r->roll_angle * DEG,
                 rs_to_output(d->body.mass, RS_DIM_MASS, u),
@@ -250,7 +265,10 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
                 rs_to_output(o->energy_loss, RS_DIM_ENERGY, u), 100.0 * o->energy_loss_fraction,
                 rs_to_output(r->energy_dissipated, RS_DIM_ENERGY, u),
                 distance_out(r->contact_point[0], u), distance_out(r->contact_point[1], u),
-                distance_out(r->contact_point[2], u));
+                distance_out(r->contact_point[2], u),
+                rs_to_output(r->net_change.ground, RS_DIM_SPEED, u),
+                rs_to_output(r->net_change.vertical, RS_DIM_SPEED, u),
+                r->net_change.roll_rate * DEG, r->undisturbed ? 1 : 0);
     }
     return close_written(f, path, err, errlen);
 }
