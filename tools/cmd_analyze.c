@@ -736,8 +736,9 @@ static void print_comparison_line(FILE *out, const char *label, rs_measured m, d
 static void print_comparison(FILE *out, const analysis *a)
 {
     rs_unit_system u = a->units;
-    fprintf(out, "\ncompared with %s (%d simulated impacts), the simulation referred to the "
-                 "measured pre/post times by free flight\n", a->sim->path, a->sim->count);
+    fprintf(out, "\ncompared with %s (%d simulated impacts): each one's net change over its dt "
+                 "(sustained contact during it included), referred to the measured pre/post "
+                 "times by free flight\n", a->sim->path, a->sim->count);
     for (int i = 0; i < a->impact_count; i++) {
         int s = a->match[i];
         if (s < 0) {
