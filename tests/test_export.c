@@ -536,6 +536,54 @@ static void test_gltf_nodes_root_vehicle_parts_ground(void **state)
 /* Every part's mesh, placed by its node in the vehicle frame, spans exactly the part (its
  * extremes along the axes are the part's support points) and is a closed surface wound
  * counter-clockwise from outside (positive signed volume; a box's is its volume). */
+/* Part p's mesh placed by its node: its extremes along the vehicle's axes (every normal a unit
+ * vector). Returns its primitive. */
+static const cJSON *part_mesh_bounds(const glb *g, int p, double lo[3], double hi[3])
+{
+    const cJSON *parts = item(node_at(g, animated_node(g)), "children");
+    const cJSON *node = node_at(g, cJSON_GetArrayItem(parts, p)->valueint);
+    double at[3] = {0, 0, 0};
+    const cJSON *translation = cJSON_GetObjectItem(node, "translation");
+    for (int a = 0; a < 3 && translation; a++)
+        at[a] = cJSON_GetArrayItem(translation, a)->valuedouble;
+    const cJSON *primitive = primitive_of(g, number(node, "mesh"));
+    int position = number(item(primitive, "attributes"), "POSITION");
+    int normal = number(item(primitive, "attributes"), "NORMAL");
+    int vertices = number(accessor_at(g, position), "count");
+    for (int a = 0; a < 3; a++) {
+        lo[a] = INFINITY;
+        hi[a] = -INFINITY;
+    }
+    for (int v = 0; v < vertices; v++) {
+        double n2 = 0.0;
+        for (int a = 0; a < 3; a++) {
+            double x = float_at(g, position, 3 * v + a) + at[a];
+            lo[a] = fmin(lo[a], x);
+            hi[a] = fmax(hi[a], x);
+            double n = float_at(g, normal, 3 * v + a);
+            n2 += n * n;
+        }
+        assert_close(n2, 1.0, 1e-5);
+    }
+    return primitive;
+}
+
+/* The mesh spans exactly the part: its extremes are the part's support points. */
+static void expect_mesh_spans_part(const glb *g, int p, const rs_part *part)
+{
+    double lo[3], hi[3];
+    part_mesh_bounds(g, p, lo, hi);
+    for (int a = 0; a < 3; a++) {
+        double dir[3] = {0, 0, 0}, far[3];
+        dir[a] = 1.0;
+        rs_part_support(part, dir, far);
+        assert_close(hi[a], far[a], 1e-5);
+        dir[a] = -1.0;
+        rs_part_support(part, dir, far);
+        assert_close(lo[a], far[a], 1e-5);
+    }
+}
+
 static void test_gltf_meshes_are_the_parts(void **state)
 {
     (void)state;
@@ -543,40 +591,14 @@ static void test_gltf_meshes_are_the_parts(void **state)
     assert_succeeded(&run);
     free_run(&run);
     glb g = load_glb(in_dir("rollover.glb"));
-    const cJSON *parts = item(node_at(&g, animated_node(&g)), "children");
     for (int p = 0; p < the.vehicle.part_count; p++) {
         const rs_part *part = &the.vehicle.parts[p];
-        const cJSON *node = node_at(&g, cJSON_GetArrayItem(parts, p)->valueint);
-        double at[3] = {0, 0, 0};
-        const cJSON *translation = cJSON_GetObjectItem(node, "translation");
-        for (int a = 0; a < 3 && translation; a++)
-            at[a] = cJSON_GetArrayItem(translation, a)->valuedouble;
-        const cJSON *primitive = primitive_of(&g, number(node, "mesh"));
+        double lo[3], hi[3];
+        const cJSON *primitive = part_mesh_bounds(&g, p, lo, hi);
         int position = number(item(primitive, "attributes"), "POSITION");
-        int normal = number(item(primitive, "attributes"), "NORMAL");
         int indices = number(primitive, "indices");
         int vertices = number(accessor_at(&g, position), "count");
-        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-        for (int v = 0; v < vertices; v++) {
-            double n2 = 0.0;
-            for (int a = 0; a < 3; a++) {
-                double x = float_at(&g, position, 3 * v + a) + at[a];
-                lo[a] = fmin(lo[a], x);
-                hi[a] = fmax(hi[a], x);
-                double n = float_at(&g, normal, 3 * v + a);
-                n2 += n * n;
-            }
-            assert_close(n2, 1.0, 1e-5);
-        }
-        for (int a = 0; a < 3; a++) {
-            double dir[3] = {0, 0, 0}, far[3];
-            dir[a] = 1.0;
-            rs_part_support(part, dir, far);
-            assert_close(hi[a], far[a], 1e-5);
-            dir[a] = -1.0;
-            rs_part_support(part, dir, far);
-            assert_close(lo[a], far[a], 1e-5);
-        }
+        expect_mesh_spans_part(&g, p, part);
         double volume = 0.0;
         int count = number(accessor_at(&g, indices), "count");
         for (int t = 0; t < count; t += 3) {
@@ -614,6 +636,54 @@ static void test_gltf_out_file_and_vehicle_file(void **state)
     assert_int_equal(cJSON_GetArraySize(item(g.json, "meshes")), the.vehicle.part_count + 1);
     assert_int_equal(number(accessor_at(&g, animation_input(&g)), "count"), the.rows);
     free_glb(&g);
+}
+
+/* A run with --set records it in summary.json, and export (and plot) rebuild that vehicle: a
+ * wider track moves the wheels out in the .glb as in the scenario loaded with the same --set. */
+static void test_export_uses_the_runs_overrides(void **state)
+{
+    (void)state;
+    const char *dir = in_dir("wide");
+    const char *set = "vehicle.template.track=1.80m";
+    cli_run run = run_cli((const char *const[]){"run", RUN_SCENARIO, "--set", set, "--out", dir,
+                                                NULL});
+    assert_succeeded(&run);
+    free_run(&run);
+    char path[200];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    char *text = read_text(path);
+    cJSON *summary = cJSON_Parse(text);
+    free(text);
+    const cJSON *overrides = item(summary, "overrides");
+    assert_int_equal(cJSON_GetArraySize(overrides), 1);
+    assert_string_equal(cJSON_GetArrayItem(overrides, 0)->valuestring, set);
+    cJSON_Delete(summary);
+
+    run = run_cli((const char *const[]){"export", dir, NULL});
+    assert_succeeded(&run);
+    free_run(&run);
+    rs_scenario *wide = malloc(sizeof *wide);
+    char message[1024];
+    assert_non_null(wide);
+    assert_int_equal(rs_scenario_load(RUN_SCENARIO, (const char *const[]){set}, 1, wide, message,
+                                      sizeof message), 0);
+    snprintf(path, sizeof path, "%s/rollover.glb", dir);
+    glb g = load_glb(path);
+    int wheel = -1;
+    for (int p = 0; p < wide->vehicle.part_count; p++) {
+        expect_mesh_spans_part(&g, p, &wide->vehicle.parts[p]);
+        if (wide->vehicle.parts[p].kind == RS_PART_WHEEL) wheel = p;
+    }
+    assert_true(wheel >= 0);
+    double lo[3], hi[3], left[3], right[3];
+    part_mesh_bounds(&g, wheel, lo, hi);
+    rs_part_support(&the.vehicle.parts[wheel], (const double[]){0, 1, 0}, left);
+    rs_part_support(&the.vehicle.parts[wheel], (const double[]){0, -1, 0}, right);
+    /* The wheel's outer face moves out by half the change of track. */
+    double shift = fmax(fabs(lo[1]), fabs(hi[1])) - fmax(fabs(left[1]), fabs(right[1]));
+    assert_close(shift, 0.5 * (1.80 - 1.483), 1e-4);   /* ford-explorer-1998.yaml: 1.483 m */
+    free_glb(&g);
+    free(wide);
 }
 
 /* ---- csv-anim ------------------------------------------------------------------------------ */
@@ -845,6 +915,7 @@ int main(void)
         cmocka_unit_test(test_gltf_nodes_root_vehicle_parts_ground),
         cmocka_unit_test(test_gltf_meshes_are_the_parts),
         cmocka_unit_test(test_gltf_out_file_and_vehicle_file),
+        cmocka_unit_test(test_export_uses_the_runs_overrides),
         cmocka_unit_test(test_csv_anim_header_rows_and_values),
         cmocka_unit_test(test_csv_anim_units_us_gives_feet),
         cmocka_unit_test(test_old_trajectory_without_quaternions),

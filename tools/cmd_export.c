@@ -12,6 +12,7 @@
 #include "sim/vec3.h"
 #include "tools/cli.h"
 #include "tools/gltf.h"
+#include "tools/run_output.h"
 
 #define DEG (180.0 / M_PI)
 #define FOOT 0.3048
@@ -28,7 +29,7 @@ static const rs_option_spec export_options[] = {
     {"vehicle", RS_OPTION_TEXT, RS_DIM_NONE,
      "gltf: the vehicle of this vehicle file, on flat ground"},
     {"set", RS_OPTION_LIST, RS_DIM_NONE,
-     "gltf: a scenario override as for run (the run's --set again); repeatable"},
+     "gltf: a scenario override as for run, after those summary.json records; repeatable"},
     {"units", RS_OPTION_TEXT, RS_DIM_NONE, "csv-anim positions: si (m, default) or us (ft)"},
 };
 enum { EXPORT_OPTION_COUNT = sizeof export_options / sizeof export_options[0] };
@@ -305,10 +306,21 @@ static int load_scene(const char *dir, const rs_option_set *set, const cJSON *su
         fprintf(err, "rollsim export: out of memory\n");
         return -1;
     }
+    /* From summary.json: the run's own overrides first, then any given here. */
     const rs_option_value *sets = rs_option(set, "set");
-    int status = rs_scenario_load(path, sets->set ? sets->items : NULL,
-                                  sets->set ? sets->item_count : 0, scenario, message,
-                                  sizeof message);
+    const char *assignments[2 * RS_OPTION_LIST_MAX];
+    int count = 0;
+    if (!rs_option_is_set(set, "scenario")) {
+        count = rs_summary_overrides(summary, assignments, RS_OPTION_LIST_MAX);
+        if (count < 0) {
+            fprintf(err, "rollsim export: %s/summary.json: 'overrides': expected a list of at "
+                    "most %d --set texts\n", dir, RS_OPTION_LIST_MAX);
+            free(scenario);
+            return -1;
+        }
+    }
+    for (int i = 0; sets->set && i < sets->item_count; i++) assignments[count++] = sets->items[i];
+    int status = rs_scenario_load(path, assignments, count, scenario, message, sizeof message);
     if (status != 0) {
         fprintf(err, "rollsim export: %s%s\n", message,
                 rs_option_is_set(set, "scenario") ? "" : " (the scenario_file of summary.json)");

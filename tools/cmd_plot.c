@@ -46,8 +46,8 @@ void rs_help_plot(FILE *out)
             "  distance.png   (1200x900) roll angle and ground speed against distance travelled\n"
             "                 (the horizontal path of the CG from release).\n"
             "  The filmstrip and the kinetic energy need the vehicle: that of the scenario file that\n"
-            "  summary.json names (without the run's --set overrides; 'run --plot' uses the run's\n"
-            "  own), or --vehicle, or --scenario with its --set.\n\n"
+            "  summary.json names, with the run's --set overrides it records, or --vehicle, or\n"
+            "  --scenario with its --set.\n\n"
             "FILE.csv, told apart by its header:\n"
             "  a sweep ('rollsim sweep --out'): NAME-outcomes.png (1400x1000), outcomes against the\n"
             "    varied parameter for one --vary, or NAME-heatmap.png (1200x900), a heat map of\n"
@@ -150,7 +150,8 @@ static rs_scenario *load_geometry(const rs_option_set *set, const rs_plot_run *r
         fprintf(err, "rollsim plot: --vehicle: %s\n", message);
         *status = -1;
     } else if (run->scenario_file[0]) {
-        if (rs_scenario_load(run->scenario_file, NULL, 0, sc, message, sizeof message) == 0)
+        if (rs_scenario_load(run->scenario_file, (const char *const *)run->overrides,
+                             run->override_count, sc, message, sizeof message) == 0)
             return sc;
         fprintf(err, "rollsim plot: note: no filmstrip and no kinetic energy: the scenario of "
                      "summary.json: %s (give --vehicle or --scenario)\n", message);

@@ -139,7 +139,9 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
         fprintf(err, "rollsim run: %s: %s\n", scenario->source, run.error);
         status = RS_EXIT_FAILURE;
     } else {
-        cJSON *summary = rs_summary_json(scenario, &run);
+        const rs_option_value *sets = rs_option(&set, "set");
+        cJSON *summary = rs_summary_json(scenario, &run, sets ? sets->items : NULL,
+                                         sets ? sets->item_count : 0);
         if (dir && write_outputs(dir, scenario, &run, units, summary, err) != 0)
             status = RS_EXIT_FAILURE;
         else if (rs_option_is_set(&set, "plot") && rs_plot_run_dir(dir, scenario, units, err) != 0)

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "tools/csv_cells.h"
+#include "tools/run_output.h"
 
 #define FOOT 0.3048
 #define MILE_PER_HOUR 0.44704
@@ -355,6 +356,23 @@ static int read_summary(const char *dir, rs_plot_run *run, char *err, size_t err
         snprintf(run->vehicle_name, sizeof run->vehicle_name, "%s", item->valuestring);
     if (cJSON_IsString(item = cJSON_GetObjectItemCaseSensitive(json, "scenario_file")))
         snprintf(run->scenario_file, sizeof run->scenario_file, "%s", item->valuestring);
+    const char *overrides[RS_PLOT_MAX_OVERRIDES];
+    int count = rs_summary_overrides(json, overrides, RS_PLOT_MAX_OVERRIDES);
+    if (count < 0) {
+        snprintf(err, errlen, "%s: 'overrides': expected a list of at most %d --set texts", path,
+                 RS_PLOT_MAX_OVERRIDES);
+        cJSON_Delete(json);
+        return -1;
+    }
+    for (int i = 0; i < count; i++) {
+        run->overrides[i] = strdup(overrides[i]);
+        if (!run->overrides[i]) {
+            snprintf(err, errlen, "%s: out of memory", path);
+            cJSON_Delete(json);
+            return -1;
+        }
+        run->override_count = i + 1;
+    }
     if (cJSON_IsString(item = cJSON_GetObjectItemCaseSensitive(json, "rest_orientation")))
         snprintf(run->rest, sizeof run->rest, "%s", item->valuestring);
     if (cJSON_IsNumber(item = cJSON_GetObjectItemCaseSensitive(json, "quarter_turns")))
@@ -387,6 +405,8 @@ void rs_plot_run_free(rs_plot_run *run)
 {
     free(run->samples);
     free(run->impacts);
+    for (int i = 0; i < run->override_count; i++) free(run->overrides[i]);
+    run->override_count = 0;
     run->samples = NULL;
     run->impacts = NULL;
     run->sample_count = run->impact_count = 0;

@@ -93,11 +93,15 @@ typedef struct rs_plot_impact {
     double contact[3];         /* the contact point C, world */
 } rs_plot_impact;
 
+#define RS_PLOT_MAX_OVERRIDES 64
+
 typedef struct rs_plot_run {
     char dir[4096];
     char scenario_name[RS_SCENARIO_NAME_MAX];
     char vehicle_name[64];
     char scenario_file[4096];  /* from summary.json; "" when absent */
+    char *overrides[RS_PLOT_MAX_OVERRIDES];   /* the run's --set, from summary.json */
+    int override_count;
     char rest[32];             /* rest orientation */
     int quarter_turns;
     rs_plot_sample *samples;

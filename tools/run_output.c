@@ -78,18 +78,22 @@ static cJSON *settings_json(const rs_scenario *sc)
     return o;
 }
 
-cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run)
+cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *const *overrides,
+                       int override_count)
 {
     const rs_outcome *o = &run->outcome;
     const double g = RS_STANDARD_GRAVITY;
     cJSON *j = cJSON_CreateObject();
     cJSON_AddStringToObject(j, "scenario", sc->name);
     cJSON_AddStringToObject(j, "vehicle", sc->vehicle.name);
-    /* The scenario file, absolute when it can be resolved: rollsim export reads the vehicle from
-     * it (the --set overrides of the run are not recorded: give them to export again). */
+    /* The scenario file, absolute when it can be resolved, and the run's --set overrides in
+     * order: rollsim plot and export rebuild the run's vehicle and ground from them. */
     char resolved[PATH_MAX];
     cJSON_AddStringToObject(j, "scenario_file",
                             realpath(sc->source, resolved) ? resolved : sc->source);
+    cJSON *list = cJSON_AddArrayToObject(j, "overrides");
+    for (int i = 0; i < override_count; i++)
+        cJSON_AddItemToArray(list, cJSON_CreateString(overrides[i]));
     cJSON_AddStringToObject(j, "end", rs_run_end_name(o->end));
     cJSON_AddNumberToObject(j, "quarter_turns", o->quarter_turns);
     cJSON_AddNumberToObject(j, "total_roll_deg", o->total_roll * DEG);
@@ -120,6 +124,19 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run)
     rs_format_state_hash(o->state_hash, hash);
     cJSON_AddStringToObject(j, "state_hash", hash);
     return j;
+}
+
+int rs_summary_overrides(const cJSON *summary, const char **items, int max)
+{
+    const cJSON *list = cJSON_GetObjectItemCaseSensitive(summary, "overrides"), *item;
+    if (!list) return 0;
+    if (!cJSON_IsArray(list) || cJSON_GetArraySize(list) > max) return -1;
+    int count = 0;
+    cJSON_ArrayForEach(item, list) {
+        if (!cJSON_IsString(item)) return -1;
+        items[count++] = item->valuestring;
+    }
+    return count;
 }
 
 void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, rs_unit_system u)

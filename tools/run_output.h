@@ -8,7 +8,15 @@
 #include "sim/rollover.h"
 
 /* summary.json: the outcome (SI), every model setting used, and the state hash. */
-cJSON *rs_summary_json(const rs_scenario *scenario, const rs_run *run);
+/* overrides: the run's --set assignments, recorded so that plot and export rebuild the same
+ * scenario from scenario_file. */
+cJSON *rs_summary_json(const rs_scenario *scenario, const rs_run *run,
+                       const char *const *overrides, int override_count);
+
+/* The "overrides" a summary.json records, pointing into it, at most max: how many (0 for a
+ * summary of an older rollsim, which has none), or -1 when it is not a list of strings or has
+ * more than max. */
+int rs_summary_overrides(const cJSON *summary, const char **items, int max);
 
 /* The state hash as 16 hex digits. */
 void rs_format_state_hash(uint64_t hash, char out[17]);
