@@ -29,14 +29,14 @@
 
 typedef enum mode { MODE_FLIGHT, MODE_CONTACT } mode;
 
-/* An impact in progress over its duration dt: the share of its impulse still to act, at a
- * constant rate (see try_impact). */
+/* A share of an impact's impulse acting at a constant rate over [start, end] (see try_impact):
+ * an impact in progress has one to three. */
 typedef struct impact_pulse {
     int impact;                 /* its record */
     double start, end;          /* s */
     double acceleration[3];     /* world */
     double angular[3];          /* world */
-    bool disturbed;             /* another contact acted during it */
+    bool closes;                /* the impact's last: it ends at t0 + dt */
 } impact_pulse;
 
 #define MAX_PULSES 16
@@ -196,13 +196,18 @@ static int create_world(run_context *c)
     dWorldSetGravity(c->world, 0, 0, 0);
     dWorldSetContactSurfaceLayer(c->world, 0.0);
     /* Deep overlaps (a part that sank during its impact) come out slowly, not as a launch. */
-    dWorldSetContactMaxCorrectingVel(c->world, 0.1);
+    dWorldSetContactMaxCorrectingVel(c->world, c->set->contact_correction_speed);
     c->body = dBodyCreate(c->world);
     dMass mass;
     dMassSetParameters(&mass, v->mass, 0, 0, 0, v->inertia[0][0], v->inertia[1][1],
                        v->inertia[2][2], v->inertia[0][1], v->inertia[0][2], v->inertia[1][2]);
     dBodySetMass(c->body, &mass);
     dBodySetGyroscopicMode(c->body, 1);
+    /* The orientation turned by the exact rotation of the step's angular velocity: ODE's
+     * default first-order update turns by 2 atan(|w| h / 2), short by (|w| h)^2 / 12 (0.06 % at
+     * 245 deg/s and a 20 ms flight step), which the roll angle would accumulate. */
+    dBodySetFiniteRotationMode(c->body, 1);
+    dBodySetFiniteRotationAxis(c->body, 0, 0, 0);
     dBodySetAutoDisableFlag(c->body, 0);
     dBodySetDamping(c->body, 0, 0);
     c->contacts = dJointGroupCreate(0);
@@ -231,14 +236,17 @@ static void apply_pulses(const run_context *c, double t, double h, rs_body_state
         double from = fmax(t, p->start), to = fmin(t + h, p->end), overlap = to - from;
         work[i] = 0.0;
         if (!(overlap > 0.0)) continue;
-        /* Displacement by the end of the step: the pulse's own, and the speed it gave since. */
-        double displacement = 0.5 * overlap * overlap + overlap * (t + h - to);
+        /* Displacement by the end of the step: the pulse's own, and the speed it gave since;
+         * likewise the turn (ODE turned the body by the angular velocity it had). */
+        double displacement = 0.5 * overlap * overlap + overlap * (t + h - to), turn[3];
         double before = mechanical_energy(c, s);
         for (int k = 0; k < 3; k++) {
             s->position[k] += p->acceleration[k] * displacement;
             s->velocity[k] += p->acceleration[k] * overlap;
             s->angular_velocity[k] += p->angular[k] * overlap;
+            turn[k] = p->angular[k] * displacement;
         }
+        rs_quat_turn(s->orientation, turn);
         work[i] = mechanical_energy(c, s) - before;
     }
 }
@@ -266,12 +274,12 @@ static void accept_pulses(run_context *c, const double work[MAX_PULSES], const r
             c->pulses[kept++] = c->pulses[i];
             continue;
         }
+        if (!c->pulses[i].closes) continue;
         /* Nothing but gravity acted since the end: a flight step's remainder (contact steps
          * end where a pulse does). */
         memcpy(rec->velocity_after, s->velocity, sizeof rec->velocity_after);
         rec->velocity_after[2] += c->gravity * (s->time - c->pulses[i].end);
         memcpy(rec->angular_velocity_after, s->angular_velocity, sizeof s->angular_velocity);
-        rec->undisturbed = !c->pulses[i].disturbed;
         book_net_change(rec);
     }
     c->pulse_count = kept;
@@ -302,6 +310,13 @@ static void flight_step(run_context *c, const rs_body_state *s, double h, rs_bod
     set_state(c, out);
 }
 
+/* Whether an impact's impulse acts over its duration (spread, phased), the ground's push on the
+ * parts of its contact region meanwhile. */
+static bool over_duration(const rs_sim_settings *s)
+{
+    return s->impulse == RS_IMPULSE_SPREAD || s->impulse == RS_IMPULSE_PHASED;
+}
+
 /* ---- ground queries -------------------------------------------------------------------- */
 
 /* Whether a part can touch the ground now: while an impact spreads its whole impulse over dt,
@@ -311,7 +326,7 @@ static void flight_step(run_context *c, const rs_body_state *s, double h, rs_bod
  * sinks through the ground. */
 static bool part_active(const run_context *c, int part)
 {
-    if (c->set->impulse != RS_IMPULSE_SPREAD) return true;
+    if (!over_duration(c->set)) return true;
     for (int i = 0; i < c->pulse_count; i++)
         if (c->run->impacts[c->pulses[i].impact].contact_parts & (1u << part)) return false;
     return true;
@@ -571,6 +586,80 @@ static bool impact_model(const run_context *c, int part, const rs_body_state *s,
     return true;
 }
 
+/* A pulse of `share` of the impact's change (dv, dw) plus `support` of the gravity impulse
+ * g dt n, at a constant rate over [start, end]. */
+static impact_pulse make_pulse(const rs_impact_record *rec, int index, double start, double end,
+                               double share, double support, bool closes)
+{
+    impact_pulse p = {.impact = index, .start = start, .end = end, .closes = closes};
+    const rs_roll_plane_velocity *d = &rec->result.change;
+    double span = end - start, g_dt = rec->model.contact.gravity * rec->model.contact.duration;
+    for (int k = 0; k < 3; k++) {
+        double dv = d->ground * rec->ground_direction[k] + d->vertical * rec->normal[k];
+        p.acceleration[k] = (share * dv + support * g_dt * rec->normal[k]) / span;
+        p.angular[k] = share * d->roll_rate * rec->roll_axis[k] / span;
+    }
+    return p;
+}
+
+/* Adds to s what acts at touchdown, and returns the pulses of what acts over dt (none for
+ * literal), per settings.impulse:
+ * - phased: the change in two phases as the contact point lives them, compression (v_zc from
+ *   its value to 0: a share 1/(1+e) of the impulse) then restitution (to -e v_zc: e/(1+e)),
+ *   over t_c = e dt / (1+e) and dt - t_c. The point moves -v_zc t_c / 2 in the first and
+ *   e v_zc (dt - t_c) / 2 in the second, which cancel: contact ends at the end of dt with the
+ *   point back at the ground (to the rotation's change of the geometry meanwhile), after a
+ *   deepest overlap, the crush, of |v_zc| e dt / (2 (1+e)). With e = 0 the compression is
+ *   instant. The gravity impulse acts at a constant rate over dt: the ground carries the weight.
+ * - spread: the whole of it at a constant rate over dt (the point ends |v_zc| (1-e) dt / 2
+ *   inside the ground: 0.17 m for a wheel at 3 m/s);
+ * - instant: the change at touchdown, the gravity impulse over dt;
+ * - literal: all of it at touchdown. */
+static int impact_pulses(const run_context *c, rs_impact_record *rec, int index, rs_body_state *s,
+                         impact_pulse pulses[3])
+{
+    const rs_roll_plane_velocity *d = &rec->result.change;
+    double dt = rec->model.contact.duration, t0 = s->time, t1 = t0 + dt;
+    double e = rec->model.contact.restitution, at_once = 0.0, gravity_at_once = 0.0;
+    int count = 0;
+    rec->compression_time = 0.0;
+    rec->compression_share = 1.0;
+    switch (c->set->impulse) {
+    case RS_IMPULSE_PHASED: {
+        double t_c = e * dt / (1.0 + e);
+        pulses[count++] = make_pulse(rec, index, t0, t1, 0.0, 1.0, true);
+        if (t_c > 1e-6) {
+            pulses[count++] = make_pulse(rec, index, t0, t0 + t_c, 1.0 / (1.0 + e), 0.0, false);
+            rec->compression_time = t_c;
+            rec->compression_share = 1.0 / (1.0 + e);
+        } else {
+            at_once = 1.0 / (1.0 + e);
+        }
+        if (e > 0.0)
+            pulses[count++] = make_pulse(rec, index, t0 + t_c, t1, e / (1.0 + e), 0.0, false);
+        break;
+    }
+    case RS_IMPULSE_SPREAD:
+        pulses[count++] = make_pulse(rec, index, t0, t1, 1.0, 1.0, true);
+        rec->compression_time = dt;
+        break;
+    case RS_IMPULSE_INSTANT:
+        at_once = 1.0;
+        pulses[count++] = make_pulse(rec, index, t0, t1, 0.0, 1.0, true);
+        break;
+    case RS_IMPULSE_LITERAL:
+        at_once = gravity_at_once = 1.0;
+        break;
+    }
+    double g_dt = rec->model.contact.gravity * dt;
+    for (int k = 0; k < 3; k++) {
+        double dv = d->ground * rec->ground_direction[k] + d->vertical * rec->normal[k];
+        s->velocity[k] += at_once * dv + gravity_at_once * g_dt * rec->normal[k];
+        s->angular_velocity[k] += at_once * d->roll_rate * rec->roll_axis[k];
+    }
+    return count;
+}
+
 /* Resolves a touchdown of `part` at s as an impact if it is one; true if it is.
  *
  * The impulse is P = m (dVy t + (dVz + g dt) n) with dw about l; dt later the paper's dVy, dVz
@@ -604,31 +693,21 @@ static bool try_impact(run_context *c, int part, rs_body_state *s, const rs_grou
     memcpy(rec.velocity_before, s->velocity, sizeof rec.velocity_before);
     memcpy(rec.angular_velocity_before, s->angular_velocity, sizeof rec.angular_velocity_before);
 
-    const rs_impact_result *r = &rec.result;
-    double dt = rec.model.contact.duration, g_dt = rec.model.contact.gravity * dt;
-    double at_once = c->set->impulse == RS_IMPULSE_SPREAD ? 0.0 : 1.0;
-    double gravity_at_once = c->set->impulse == RS_IMPULSE_LITERAL ? 1.0 : 0.0;
-    impact_pulse pulse = {.impact = c->run->impact_count - 1, .start = s->time, .end = s->time + dt};
+    rec.undisturbed = true;
+    int index = c->run->impact_count - 1;
     double before = mechanical_energy(c, s);
-    for (int k = 0; k < 3; k++) {
-        double dv = r->change.ground * rec.ground_direction[k] + r->change.vertical * rec.normal[k];
-        double dw = r->change.roll_rate * rec.roll_axis[k], support = g_dt * rec.normal[k];
-        s->velocity[k] += at_once * dv + gravity_at_once * support;
-        s->angular_velocity[k] += at_once * dw;
-        pulse.acceleration[k] = ((1.0 - at_once) * dv + (1.0 - gravity_at_once) * support) / dt;
-        pulse.angular[k] = (1.0 - at_once) * dw / dt;
-    }
+    impact_pulse pulses[3];
+    int count = impact_pulses(c, &rec, index, s, pulses);
     rec.energy_dissipated = before - mechanical_energy(c, s);
     c->run->outcome.energy_impacts += rec.energy_dissipated;
-    if (c->set->impulse == RS_IMPULSE_LITERAL) {   /* what gravity alone makes of it dt later */
+    if (count == 0) {   /* literal: what gravity alone makes of it dt later */
+        double dt = rec.model.contact.duration;
         memcpy(rec.velocity_after, s->velocity, sizeof rec.velocity_after);
         rec.velocity_after[2] -= c->gravity * dt;
         memcpy(rec.angular_velocity_after, s->angular_velocity, sizeof rec.angular_velocity_after);
-        rec.undisturbed = true;
         book_net_change(&rec);
-    } else {
-        c->pulses[c->pulse_count++] = pulse;
     }
+    for (int i = 0; i < count; i++) c->pulses[c->pulse_count++] = pulses[i];
     *slot = rec;
     set_state(c, s);
     return true;
@@ -826,7 +905,7 @@ static void contact_step(run_context *c, rs_body_state *s, double h, double work
     }
     /* Parts joining an impact in progress get the ground's normal reaction, so they do not sink,
      * but no friction of their own: the impact's impulse ratio is the contact's friction. */
-    bool joining = c->set->impulse == RS_IMPULSE_SPREAD && c->pulse_count > 0;
+    bool joining = over_duration(c->set) && c->pulse_count > 0;
     for (int i = 0; i < count; i++) {
         if (joining) {
             points[i].friction = 0.0;
@@ -834,7 +913,7 @@ static void contact_step(run_context *c, rs_body_state *s, double h, double work
         }
         add_contact_joint(c, s, &points[i]);
     }
-    if (count > 0 && c->pulse_count > 0) c->pulses[0].disturbed = true;
+    if (count > 0 && c->pulse_count > 0) c->run->impacts[c->pulses[0].impact].undisturbed = false;
     dWorldStep(c->world, h);   /* the direct LCP: deterministic (QuickStep reorders at random) */
     dJointGroupEmpty(c->contacts);
     double t = s->time;

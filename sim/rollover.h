@@ -44,6 +44,12 @@ typedef struct rs_impact_record {
      * of the 3-D body. A camera sees this; it equals result.change when undisturbed. */
     rs_roll_plane_velocity net_change;
     bool undisturbed;                /* no other part was in contact during it */
+    /* How its change (result.change; the gravity impulse g dt n acts at a constant rate over
+     * dt but for literal) acted, per settings.impulse: a share compression_share at a constant
+     * rate over [time, time + compression_time] (at touchdown if that is 0), the rest at a
+     * constant rate until time + dt. phased: e dt / (1+e) and 1/(1+e); spread: dt and 1;
+     * instant and literal: 0 and 1. */
+    double compression_time, compression_share;
 } rs_impact_record;
 
 typedef struct rs_trajectory_sample {

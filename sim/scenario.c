@@ -30,6 +30,7 @@ rs_sim_settings rs_default_sim_settings(void)
      * (not ODE's per-step ERP/CFM) the contact means the same at any step. */
     s.contact_stiffness = 1.0e6;
     s.contact_damping = 4.5e4;
+    s.contact_correction_speed = 0.1;
     s.free_rolling_wheels = false;
     s.rolling_resistance = 0.015;
     s.rest_speed = 0.05;
@@ -95,7 +96,7 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
                                              d.pose_fraction, false, 0.0, 1.0);
     s->point_rule = (rs_point_rule)rs_config_choice(rd, map, "point_rule", points, d.point_rule,
                                                     false);
-    static const char *const impulses[] = {"spread", "instant", "literal", NULL};
+    static const char *const impulses[] = {"spread", "instant", "literal", "phased", NULL};
     s->impulse = (rs_impulse_application)rs_config_choice(rd, map, "impulse", impulses, d.impulse,
                                                           false);
     s->impact_speed_ratio = rs_config_quantity_in(rd, map, "impact_speed_ratio", RS_DIM_NONE,
@@ -109,6 +110,9 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
                                               d.contact_stiffness, false);
     s->contact_damping = rs_config_quantity_in(rd, map, "contact_damping", RS_DIM_NONE,
                                                d.contact_damping, false, 0.0, INFINITY);
+    s->contact_correction_speed = rs_config_quantity_in(rd, map, "contact_correction_speed",
+                                                        RS_DIM_SPEED, d.contact_correction_speed,
+                                                        false, 0.0, 10.0);
     s->free_rolling_wheels = rs_config_bool(rd, map, "free_rolling_wheels", d.free_rolling_wheels);
     s->rolling_resistance = rs_config_quantity_in(rd, map, "rolling_resistance", RS_DIM_NONE,
                                                   d.rolling_resistance, false, 0.0, 1.0);

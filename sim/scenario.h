@@ -33,7 +33,9 @@ typedef enum rs_pose_rule { RS_POSE_FIRST_TOUCH = 0, RS_POSE_DELAYED } rs_pose_r
 typedef enum rs_impulse_application {
     RS_IMPULSE_SPREAD = 0,   /* the whole impulse at a constant rate over dt */
     RS_IMPULSE_INSTANT,      /* at touchdown, but the gravity impulse m g dt over dt */
-    RS_IMPULSE_LITERAL       /* all at touchdown (hops: docs/sequence.md) */
+    RS_IMPULSE_LITERAL,      /* all at touchdown (hops: docs/sequence.md) */
+    RS_IMPULSE_PHASED        /* over dt in a compression and a restitution phase whose lengths
+                              * bring the contact point back to the ground at the end of dt */
 } rs_impulse_application;
 
 typedef enum rs_point_rule { RS_POINT_DEEPEST = 0, RS_POINT_MIDDLE, RS_POINT_PRESSURE } rs_point_rule;
@@ -51,6 +53,7 @@ typedef struct rs_sim_settings {
     double contact_margin;           /* m: sustained contact lasts while a part is this close */
     double contact_stiffness;        /* N/m per contact point of sustained contact */
     double contact_damping;          /* N s/m per contact point */
+    double contact_correction_speed; /* m/s: the fastest an overlap is pushed out */
     bool free_rolling_wheels;        /* wheels roll freely (else locked: they slide any way) */
     double rolling_resistance;       /* free-rolling wheels along their rolling direction */
     double rest_speed, rest_rate;    /* m/s, rad/s: below both ... */

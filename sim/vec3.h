@@ -74,6 +74,21 @@ static inline void rs_quat_to_matrix(const double q[4], double R[9])
     R[6] = 2 * (x * z - w * y);     R[7] = 2 * (y * z + w * x);     R[8] = 1 - 2 * (x * x + y * y);
 }
 
+/* q turned by the rotation vector `turn` (world frame, its length the angle): exp(turn/2) q. */
+static inline void rs_quat_turn(double q[4], const double turn[3])
+{
+    double angle = sqrt(turn[0] * turn[0] + turn[1] * turn[1] + turn[2] * turn[2]);
+    if (!(angle > 0.0)) return;
+    double c = cos(0.5 * angle), s = sin(0.5 * angle) / angle;
+    double d[4] = {c, s * turn[0], s * turn[1], s * turn[2]}, r[4];
+    r[0] = d[0] * q[0] - d[1] * q[1] - d[2] * q[2] - d[3] * q[3];
+    r[1] = d[0] * q[1] + d[1] * q[0] + d[2] * q[3] - d[3] * q[2];
+    r[2] = d[0] * q[2] - d[1] * q[3] + d[2] * q[0] + d[3] * q[1];
+    r[3] = d[0] * q[3] + d[1] * q[2] - d[2] * q[1] + d[3] * q[0];
+    double n = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+    for (int i = 0; i < 4; i++) q[i] = r[i] / n;
+}
+
 /* The unit quaternion of a rotation matrix (Shepperd's method). */
 static inline void rs_matrix_to_quat(const double R[9], double q[4])
 {

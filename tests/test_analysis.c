@@ -401,12 +401,15 @@ static void free_round_trip(round_trip *rt)
     free(rt->scenario);
 }
 
-/* The recorded roll-plane velocity of a trajectory sample: v_y along t(yaw), v_z, w. */
+/* The recorded roll-plane velocity of a trajectory sample as analyze measures it: v_y along
+ * t(yaw), v_z, and the rate of the roll angle, which for z-y-x angles and body rates (p, q, r)
+ * is p + (q sin(roll) + r cos(roll)) tan(pitch). */
 static void recorded_velocity(const rs_trajectory_sample *s, double v[3])
 {
+    const double *w = s->body_rates;
     v[0] = -sin(s->yaw) * s->velocity[0] + cos(s->yaw) * s->velocity[1];
     v[1] = s->velocity[2];
-    v[2] = s->body_rates[0];
+    v[2] = w[0] + (w[1] * sin(s->roll) + w[2] * cos(s->roll)) * tan(s->pitch);
 }
 
 static const rs_trajectory_sample *sample_at(const rs_run *run, double time, bool impact)
@@ -450,23 +453,32 @@ static void smoothing_error(const rs_run *run, double centre, double h, double t
     for (int c = 0; c < 3; c++) error[c] /= weight;
 }
 
-/* The impacts' own rate of change at time t (the model's dV's at rollsim's constant rate,
- * the vertical with the gravity impulse): v_y, v_z, w. */
-static void pulse_rate(const rs_run *run, double t, double rate[3])
+/* The impacts' own change over (a, b] (the model's dV's as rollsim applies them: a share
+ * compression_share at a constant rate over the compression time, or at once at t0 if that is 0,
+ * the rest over the rest of dt; the gravity impulse at a constant rate over dt): v_y, v_z, w. */
+static void impacts_change(const rs_run *run, double a, double b, double change[3])
 {
-    memset(rate, 0, 3 * sizeof *rate);
+    memset(change, 0, 3 * sizeof *change);
     for (int i = 0; i < run->impact_count; i++) {
         const rs_impact_record *r = &run->impacts[i];
-        double dt = r->model.contact.duration;
-        if (!(t > r->time && t <= r->time + dt)) continue;
-        rate[0] += r->result.change.ground / dt;
-        rate[1] += (r->result.change.vertical + G * dt) / dt;
-        rate[2] += r->result.change.roll_rate / dt;
+        double dt = r->model.contact.duration, t0 = r->time, t_c = r->compression_time;
+        double share = r->compression_share;
+        const double total[3] = {r->result.change.ground, r->result.change.vertical,
+                                 r->result.change.roll_rate};
+        double first = t_c > 0.0 ? fmax(0.0, fmin(b, t0 + t_c) - fmax(a, t0)) / t_c
+                                 : (a < t0 && t0 <= b ? 1.0 : 0.0);
+        double second = dt > t_c ? fmax(0.0, fmin(b, t0 + dt) - fmax(a, t0 + t_c)) / (dt - t_c)
+                                 : 0.0;
+        double support = fmax(0.0, fmin(b, t0 + dt) - fmax(a, t0)) * G;
+        for (int c = 0; c < 3; c++)
+            change[c] += total[c] * (share * first + (1.0 - share) * second);
+        change[1] += support;
     }
 }
 
 /* What the recording adds to a stencil's error, per component:
- * - In sustained contact, ODE's semi-implicit step moves the pose by the step's end velocity,
+ * - In sustained contact, ODE's semi-implicit step moves the pose by the step's end velocity
+ *   (the orientation in flight too),
  *   x += v_new h_c, not by the mean, so the positions (and angles) fall behind the integral of
  *   the recorded velocity by h_c / 2 times the change ODE made (everything but the impacts,
  *   which rollsim adds with their exact displacement): between the ends of a stencil by
@@ -477,38 +489,43 @@ static void pulse_rate(const rs_run *run, double t, double rate[3])
  *   on v_z, so g h_c / 2 (0.049 m/s) is always allowed there, 0 on v_y.
  * - Between the steps' ends the samples are interpolated: positions exactly on the flight's
  *   parabola with the impacts' share, but the pose of an impact's contact step along a chord,
- *   and the angles of any step whose end the impact's angular rate had not turned yet: a stencil
- *   end inside an impact is off by up to a h_s^2 / 2 (h_s the larger of flight_step and
+ *   and the angles along a chord of the step: a stencil end inside an impact (or in the step
+ *   that holds its end) is off by up to a h_s^2 / 2 (h_s the larger of flight_step and
  *   contact_step / 2), a = U / dt, which the difference over 2h turns into a h_s^2 / (4h).
  * - The CSV's resolution: positions to 1 um and angles to 1e-4 deg (1e-4 m/s, 0.01 deg/s), and
- *   the roll rate analyze measures is that of the roll angle, the log's w = omega . l: they
- *   differ by terms of pitch times yaw rate, hundredths of a degree per second: 0.25 deg/s. */
+ *   the chord of the orientation interpolated between the steps' ends: 0.05 deg/s on w.
+ *   (analyze measures the rate of the roll angle; recorded_velocity computes the same from the
+ *   body rates, and check_against_log allows for its difference from the log's omega . l.) */
 static void recording_error(const rs_run *run, double centre, double h, const rs_sim_settings *set,
                             double error[3])
 {
-    const double resolution[3] = {1e-4, 1e-4, 0.25 * DEGREE};
+    const double resolution[3] = {1e-4, 1e-4, 0.05 * DEGREE};
     double h_c = set->contact_step, h_s = fmax(set->flight_step, 0.5 * set->contact_step);
-    double sum[3] = {0}, v[3], previous[3], rate[3];
+    double sum[3] = {0}, v[3], previous[3], impacts[3];
     const rs_trajectory_sample *last = NULL;
     for (int i = 0; i < run->sample_count; i++) {
         const rs_trajectory_sample *s = &run->samples[i];
         if (s->time < centre - h - h_c - 1e-9 || s->time > centre + h + h_c + 1e-9) continue;
         recorded_velocity(s, v);
         if (last) {
-            pulse_rate(run, s->time, rate);
-            double span = s->time - last->time;
-            for (int c = 0; c < 3; c++) sum[c] += fabs(v[c] - previous[c] - rate[c] * span);
+            impacts_change(run, last->time, s->time, impacts);
+            for (int c = 0; c < 3; c++) sum[c] += fabs(v[c] - previous[c] - impacts[c]);
         }
         memcpy(previous, v, sizeof previous);
         last = s;
     }
-    for (int c = 0; c < 3; c++) error[c] = resolution[c] + h_c * sum[c] / (4.0 * h);
+    /* Angles lag so in flight as well (ODE turns the body by the step's end angular velocity,
+     * which precession changes), with steps of up to 4 flight steps; positions do not (the CG
+     * follows its exact parabola). */
+    const double lag_step[3] = {h_c, h_c, fmax(h_c, 4.0 * set->flight_step)};
+    for (int c = 0; c < 3; c++) error[c] = resolution[c] + lag_step[c] * sum[c] / (4.0 * h);
     for (int end = -1; end <= 1; end += 2) {
         double t = centre + end * h;
         for (int i = 0; i < run->impact_count; i++) {
             const rs_impact_record *r = &run->impacts[i];
             double dt = r->model.contact.duration;
-            if (!(t > r->time && t < r->time + dt)) continue;
+            /* the step that holds t1 is interpolated along a chord too */
+            if (!(t > r->time && t < r->time + dt + h_s)) continue;
             const double change[3] = {r->net_change.ground, r->net_change.vertical + G * dt,
                                       r->net_change.roll_rate};
             for (int c = 0; c < 3; c++) error[c] += fabs(change[c]) / dt * h_s * h_s / (4.0 * h);
@@ -583,7 +600,11 @@ static log_check check_against_log(const round_trip *rt, const rs_impact_record 
     expect_within("vy_i", where, number(m, "vy_i"), before->ground, b_pre[0], 1.0);
     expect_within("vz_i", where, number(m, "vz_i"), before->vertical - G * (pre - r->time),
                   b_pre[1], 1.0);
-    expect_within("w_i", where, number(m, "w_i"), before->roll_rate, b_pre[2], DEGREE);
+    /* The log's w is omega . l; the roll angle's rate differs from it by the pitch and yaw
+     * rates' share: the state just before the touchdown says by how much. */
+    double projection = fabs(v0[2] - before->roll_rate);
+    expect_within("w_i", where, number(m, "w_i"), before->roll_rate, b_pre[2] + projection,
+                  DEGREE);
     log_check result;
     for (int c = 0; c < 3; c++) result.smoothing[c] = s_pre[c] + s_post[c];
     return result;
@@ -719,6 +740,7 @@ static void test_round_trip_of_a_simulated_rollover(void **state)
     free_flight += round_trip_at(&rt, "40ms");
     free_flight += round_trip_at(&rt, "10ms");
     free_round_trip(&rt);
+
     /* Not a bound that is loose everywhere: many recoveries are exact to the recording (19 of
      * the 44 checks when this was written). */
     assert_true(free_flight >= 8);

@@ -158,6 +158,7 @@ static void test_default_scenario_settings_are_the_defaults(void **state)
     assert_close(s->impact_speed_ratio, d.impact_speed_ratio, 0.0);
     assert_close(s->sustained_contact_speed, d.sustained_contact_speed, 1e-15);
     assert_close(s->contact_margin, d.contact_margin, 0.0);
+    assert_close(s->contact_correction_speed, d.contact_correction_speed, 0.0);
     assert_close(s->contact_stiffness, d.contact_stiffness, 0.0);
     assert_close(s->contact_damping, d.contact_damping, 0.0);
     assert_close(s->rolling_resistance, d.rolling_resistance, 0.0);

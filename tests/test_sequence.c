@@ -4,6 +4,7 @@
 
 #include <string.h>
 
+#include "ground/ground.h"
 #include "sim/vec3.h"
 #include "tests/scenario_helpers.h"
 #include "tests/test_helpers.h"
@@ -259,7 +260,7 @@ static void test_convergence(void **state)
 
 /* The state hash of the default scenario, stored when the model last changed on purpose: a
  * change here is a change of results (update it only with a note saying why). */
-#define DEFAULT_STATE_HASH 0x514364db0e9eb282ULL
+#define DEFAULT_STATE_HASH 0x5930a8ce71cacdfbULL
 
 static void test_determinism(void **state)
 {
@@ -329,6 +330,72 @@ static void test_drops_come_to_rest(void **state)
     drop_to_rest(-90.0, RS_REST_DRIVER_SIDE);
 }
 
+/* The deepest overlap of the wheels at the trajectory sample nearest t. */
+static double wheel_depth_at(const rs_scenario *sc, const rs_run *run, double t)
+{
+    const rs_trajectory_sample *best = &run->samples[0];
+    for (int i = 0; i < run->sample_count; i++)
+        if (fabs(run->samples[i].time - t) < fabs(best->time - t)) best = &run->samples[i];
+    rs_part_pose pose;
+    memcpy(pose.position, best->position, sizeof pose.position);
+    rs_quat_to_matrix(best->orientation, pose.rotation);
+    double depth = 0.0;
+    for (int p = 0; p < sc->vehicle.part_count; p++)
+        if (sc->vehicle.parts[p].kind == RS_PART_WHEEL)
+            depth = fmax(depth, -rs_ground_clearance(&sc->ground, &sc->vehicle.parts[p], &pose));
+    return depth;
+}
+
+/* A flat landing on the four wheels at 1.6 m/s (slow enough that nothing but the wheels touches)
+ * is a pure vertical impact (C midway, phi 90 deg):
+ * its contact point follows the impulse's profile exactly. With the impulse at a constant rate
+ * (spread) the point goes from -v to +e v linearly over dt: deepest, v dt / (2 (1+e)), when it
+ * stops, and (1-e) v dt / 2 inside the ground when dt ends; in two phases (phased: the share 1/(1+e) over t_c = e dt / (1+e), the rest after) it
+ * is deepest, e v dt / (2 (1+e)), at t_c and back at the ground when dt ends (docs/sequence.md). */
+static void test_impulse_profiles_and_crush(void **state)
+{
+    (void)state;
+    rs_scenario *probe = scenario_ok("type: initial\nvehicle: " FORD_SUV "\n"
+                                     "initial: {position: [0, 0, 3 m], velocity: [0, 0, 0]}\n");
+    double z = height_above_ground(&probe->vehicle, 0.0, 1e-4);
+    free(probe);
+    static const char *const profiles[] = {"spread", "phased"};
+    for (int k = 0; k < 2; k++) {
+        char text[512];
+        snprintf(text, sizeof text,
+                 "type: initial\nvehicle: " FORD_SUV "\n"
+                 "initial: {position: [0, 0, %.6f], velocity: [0, 0, -1.6 m/s]}\n"
+                 "settings: {impulse: %s, max_time: 2 s}\n", z, profiles[k]);
+        rs_scenario *sc = scenario_ok(text);
+        rs_run run = {.record_trajectory = true};
+        simulate_ok(sc, &run);
+        assert_true(run.impact_count >= 1);
+        const rs_impact_record *r = &run.impacts[0];
+        double v = -r->result.contact_vertical_before, e = r->model.contact.restitution;
+        double dt = r->model.contact.duration, t_c = e * dt / (1.0 + e);
+        assert_close(r->model.pose.impact_angle, M_PI / 2.0, 1e-6);
+        assert_close(v, 1.6, 0.01);
+        assert_true(r->undisturbed);
+        double at_end = wheel_depth_at(sc, &run, r->time + dt);
+        double deepest = 0.0;
+        for (double t = r->time; t <= r->time + dt; t += 1e-3)
+            deepest = fmax(deepest, wheel_depth_at(sc, &run, t));
+        print_message("%s: deepest %.4f m, at the end of dt %.4f m\n", profiles[k], deepest, at_end);
+        if (k == 0) {
+            assert_close(at_end, (1.0 - e) * v * dt / 2.0, 2e-3);
+            assert_close(deepest, v * dt / (2.0 * (1.0 + e)), 2e-3);   /* when v_zc = 0 */
+        } else {
+            assert_close(r->compression_time, t_c, 1e-12);
+            assert_close(r->compression_share, 1.0 / (1.0 + e), 1e-12);
+            assert_true(at_end < 2e-3);
+            assert_close(deepest, e * v * dt / (2.0 * (1.0 + e)), 2e-3);
+        }
+        assert_close(r->net_change.vertical, r->result.change.vertical, 1e-9);
+        rs_run_free(&run);
+        free(sc);
+    }
+}
+
 /* The default J2114 rollover is a plausible dolly rollover: it trips, rolls at least two
  * quarter-turns, decelerates on average within the published 0.35-0.6 g of dolly rollovers
  * (shared/data/README.md), and its roll rate rises after the trip and decays to rest. */
@@ -367,6 +434,7 @@ int main(void)
         cmocka_unit_test(test_convergence),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_drops_come_to_rest),
+        cmocka_unit_test(test_impulse_profiles_and_crush),
         cmocka_unit_test(test_default_rollover_is_plausible),
     };
     return cmocka_run_group_tests(tests, setup, NULL);

@@ -31,13 +31,14 @@ static cJSON *settings_json(const rs_scenario *sc)
     cJSON_AddNumberToObject(o, "pose_fraction", s->pose_fraction);
     static const char *const point_rules[] = {"deepest", "middle", "pressure"};
     cJSON_AddStringToObject(o, "point_rule", point_rules[s->point_rule]);
-    static const char *const impulses[] = {"spread", "instant", "literal"};
+    static const char *const impulses[] = {"spread", "instant", "literal", "phased"};
     cJSON_AddStringToObject(o, "impulse", impulses[s->impulse]);
     cJSON_AddNumberToObject(o, "impact_speed_ratio", s->impact_speed_ratio);
     cJSON_AddNumberToObject(o, "sustained_contact_speed_mps", s->sustained_contact_speed);
     cJSON_AddNumberToObject(o, "contact_margin_m", s->contact_margin);
     cJSON_AddNumberToObject(o, "contact_stiffness_npm", s->contact_stiffness);
     cJSON_AddNumberToObject(o, "contact_damping_nspm", s->contact_damping);
+    cJSON_AddNumberToObject(o, "contact_correction_speed_mps", s->contact_correction_speed);
     cJSON_AddBoolToObject(o, "free_rolling_wheels", s->free_rolling_wheels);
     cJSON_AddNumberToObject(o, "rolling_resistance", s->rolling_resistance);
     cJSON_AddNumberToObject(o, "rest_speed_mps", s->rest_speed);
