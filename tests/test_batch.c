@@ -277,6 +277,81 @@ static void test_sweep_grid_is_the_product_last_key_fastest(void **state)
     free_table(&t);
 }
 
+/* A sweep file stands for its command line: the same CSV and digest, byte for byte. The shipped
+ * configs/sweeps/j2114-speed.yaml (its scenario relative to itself) against --vary, and a file
+ * with a list, a --set, --out and --threads against the same options, the command line's --out
+ * winning over the file's. */
+static void expect_same_sweep(const char *const *file_args, const char *const *line_args,
+                              const char *file_csv, const char *line_csv)
+{
+    cli_run a = run_cli(file_args), b = run_cli(line_args);
+    assert_succeeded(&a);
+    assert_succeeded(&b);
+    assert_string_equal(a.out, b.out);
+    char *x = read_whole_file(file_csv), *y = read_whole_file(line_csv);
+    assert_true(strlen(x) > 200);
+    assert_string_equal(x, y);
+    free(x);
+    free(y);
+    free_run(&a);
+    free_run(&b);
+}
+
+static void test_sweep_file_is_its_command_line(void **state)
+{
+    temp_dir *dir = *state;
+    const char *a = temp_output(dir, "file.csv"), *b = temp_output(dir, "line.csv");
+    expect_same_sweep(
+        (const char *const[]){"sweep", ROLLSIM_CONFIGS "/sweeps/j2114-speed.yaml", "--quiet",
+                              "--out", a, NULL},
+        (const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary", "launch.speed=27 mph:33 mph:13",
+                              "--quiet", "--out", b, NULL},
+        a, b);
+
+    const char *ignored = temp_output(dir, "ignored.csv");
+    char text[1024];
+    snprintf(text, sizeof text,
+             "scenario: %s\n"
+             "vary:\n"
+             "  vehicle.contact.roof.friction: [0.15, 0.2]\n"
+             "  launch.speed: 30 mph:31 mph:3\n"
+             "set:\n"
+             "  settings.max_time: 20 s\n"
+             "out: %s\n"
+             "threads: 2\n", DEFAULT_SCENARIO, ignored);
+    const char *file = write_temp_file(dir, "sweep.yaml", text);
+    expect_same_sweep(
+        (const char *const[]){"sweep", file, "--quiet", "--out", a, NULL},
+        (const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary",
+                              "vehicle.contact.roof.friction=0.15,0.2", "--vary",
+                              "launch.speed=30 mph:31 mph:3", "--set", "settings.max_time=20 s",
+                              "--threads", "2", "--quiet", "--out", b, NULL},
+        a, b);
+    FILE *f = fopen(ignored, "r");
+    assert_null(f);   /* --out on the command line won */
+}
+
+/* A sweep file's mistakes name the file, the line and the key. */
+static void test_sweep_file_errors_are_named(void **state)
+{
+    temp_dir *dir = *state;
+    struct { const char *name, *text, *needles[4]; } cases[] = {
+        {"typo.yaml", "scenario: " DEFAULT_SCENARIO "\nvary:\n  launch.speed: [28 mph]\nthreds: 2\n",
+         {"typo.yaml:4", "threds", "threads"}},
+        {"map.yaml", "scenario: " DEFAULT_SCENARIO "\nvary:\n  launch.speed: {lo: 28 mph}\n",
+         {"map.yaml:3", "vary.launch.speed", "LO:HI:N or a list"}},
+        {"none.yaml", "vary:\n  launch.speed: 28 mph:30 mph:3\n", {"none.yaml", "scenario"}},
+        {"empty.yaml", "scenario: " DEFAULT_SCENARIO "\nvary: {}\n", {"empty.yaml:2", "at least one"}},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const char *file = write_temp_file(dir, cases[i].name, cases[i].text);
+        cli_run run = run_cli((const char *const[]){"sweep", file, "--quiet", NULL});
+        assert_int_equal(run.status, RS_EXIT_USAGE);
+        assert_refused(&run, cases[i].needles);
+        free_run(&run);
+    }
+}
+
 /* ---- 2. threads do not change a byte ---------------------------------------------------- */
 
 static void test_sweep_output_does_not_depend_on_threads(void **state)
@@ -737,6 +812,8 @@ int main(void)
         WITH_DIR(test_sweep_range_rows_match_separate_runs),
         WITH_DIR(test_sweep_list_rows_match_separate_runs),
         WITH_DIR(test_sweep_grid_is_the_product_last_key_fastest),
+        WITH_DIR(test_sweep_file_is_its_command_line),
+        WITH_DIR(test_sweep_file_errors_are_named),
         WITH_DIR(test_sweep_output_does_not_depend_on_threads),
         WITH_DIR(test_montecarlo_output_does_not_depend_on_threads),
         WITH_DIR(test_montecarlo_sample_does_not_depend_on_sample_count),

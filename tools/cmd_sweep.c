@@ -6,6 +6,7 @@
 #include "tools/batch_output.h"
 #include "tools/cli.h"
 #include "tools/progress.h"
+#include "tools/sweep_file.h"
 #include "tools/vary.h"
 
 #define MAX_VARIES 8
@@ -24,14 +25,22 @@ void rs_help_sweep(FILE *out)
 {
     fprintf(out,
             "usage: rollsim sweep SCENARIO.yaml --vary KEY=LO:HI:N [--vary KEY=v1,v2 ...]\n"
-            "                     [--set KEY=VALUE ...] [--out FILE.csv] [--threads N]\n\n"
+            "                     [--set KEY=VALUE ...] [--out FILE.csv] [--threads N]\n"
+            "       rollsim sweep SWEEP.yaml [options as above, added to the file's]\n\n"
             "Runs the scenario over the grid of the --vary values (the Cartesian product of all of\n"
             "them) and writes one CSV row per run: the varied values, then the outcome (status,\n"
             "quarter_turns, rest_orientation, roll_distance_m, travel_distance_m, duration_s,\n"
             "trip_speed_mps, average_deceleration_g, peak_roll_rate_degps, impact_count, end,\n"
             "state_hash, and the reason for a failed run). Any path of 'rollsim run --set' can be\n"
             "varied; values keep their unit. Prints a digest of how the quarter-turns change.\n"
-            "Results are the same, byte for byte, for any number of threads.\n\n");
+            "Results are the same, byte for byte, for any number of threads.\n\n"
+            "A sweep file (YAML; configs/sweeps/) keeps a sweep to run again: its top level has\n"
+            "  scenario: PATH          the scenario, relative to the sweep file\n"
+            "  vary: {KEY: LO:HI:N, KEY: [v1, v2, ...], ...}   each a --vary, in order\n"
+            "  set: {KEY: VALUE, ...}  each a --set (optional)\n"
+            "  out: FILE.csv           --out (optional; relative to the current directory)\n"
+            "  threads: N              --threads (optional)\n"
+            "Options on the command line are added (--vary, --set) or win (--out, --threads).\n\n");
     rs_option_value values[SWEEP_OPTION_COUNT];
     rs_option_set set = {"sweep", sweep_options, SWEEP_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
@@ -148,11 +157,9 @@ static void print_digest(FILE *out, const sweep_grid *g, const rs_batch_result *
     }
 }
 
-int rs_cmd_sweep(int argc, char **argv, FILE *out, FILE *err)
+static int sweep(rs_option_set *options, FILE *out, FILE *err)
 {
-    rs_option_value values[SWEEP_OPTION_COUNT];
-    rs_option_set set = {"sweep", sweep_options, SWEEP_OPTION_COUNT, values, {0}, 0};
-    if (rs_parse_options(&set, argc, argv, err) != 0) return RS_EXIT_USAGE;
+    rs_option_set set = *options;
     sweep_grid grid;
     int threads = 0;
     if (rs_option_is_set(&set, "threads")) threads = (int)rs_option(&set, "threads")->value;
@@ -161,7 +168,7 @@ int rs_cmd_sweep(int argc, char **argv, FILE *out, FILE *err)
         return RS_EXIT_USAGE;
     }
     if (set.positional_count != 1) {
-        fprintf(err, "rollsim sweep: give one scenario file; see 'rollsim help sweep'\n");
+        fprintf(err, "rollsim sweep: give one scenario or sweep file; see 'rollsim help sweep'\n");
         return RS_EXIT_USAGE;
     }
     if (read_grid(&set, &grid, err) != 0) {
@@ -201,5 +208,25 @@ int rs_cmd_sweep(int argc, char **argv, FILE *out, FILE *err)
     free(results);
     rs_scenario_source_free(source);
     for (int v = 0; v < grid.count; v++) rs_vary_free(&grid.vary[v]);
+    return status;
+}
+
+int rs_cmd_sweep(int argc, char **argv, FILE *out, FILE *err)
+{
+    rs_option_value values[SWEEP_OPTION_COUNT];
+    rs_option_set set = {"sweep", sweep_options, SWEEP_OPTION_COUNT, values, {0}, 0};
+    if (rs_parse_options(&set, argc, argv, err) != 0) return RS_EXIT_USAGE;
+    if (set.positional_count != 1 || !rs_is_sweep_file(set.positional[0]))
+        return sweep(&set, out, err);
+    /* A sweep file: the command line it stands for, with this one's options after it. */
+    rs_sweep_args args;
+    char message[1024];
+    if (rs_sweep_file_args(set.positional[0], argc, argv, &args, message, sizeof message) != 0) {
+        fprintf(err, "rollsim sweep: %s\n", message);
+        return RS_EXIT_USAGE;
+    }
+    int status = rs_parse_options(&set, args.argc, args.argv, err) != 0 ? RS_EXIT_USAGE
+                                                                        : sweep(&set, out, err);
+    rs_sweep_args_free(&args);
     return status;
 }
