@@ -153,7 +153,7 @@ typedef struct separate_run {
     rs_outcome outcome;
     char hash[17];
     int impact_count;
-    rs_roll_plane_velocity change[2];   /* dV of impacts 1 and 2 */
+    rs_roll_plane_velocity change[2];   /* net change over dt of impacts 1 and 2 (as measured) */
 } separate_run;
 
 /* The default scenario with the assignments, loaded and simulated on its own. */
@@ -166,7 +166,7 @@ static separate_run simulate(const char *const *sets, int n)
     if (rs_simulate(sc, &run) != 0) fail_msg("rs_simulate: %s", run.error);
     separate_run r = {.outcome = run.outcome, .impact_count = run.impact_count};
     rs_format_state_hash(run.outcome.state_hash, r.hash);
-    for (int i = 0; i < 2 && i < run.impact_count; i++) r.change[i] = run.impacts[i].result.change;
+    for (int i = 0; i < 2 && i < run.impact_count; i++) r.change[i] = run.impacts[i].net_change;
     rs_run_free(&run);
     free(sc);
     return r;

@@ -48,7 +48,8 @@ void rs_help_calibrate(FILE *out)
             "  rest_orientation: wheels          # a mismatch costs a 3-sigma miss\n"
             "  roll_distance: {value: 70 ft, uncertainty: 3 ft}\n"
             "  travel_distance, duration, trip_speed, average_deceleration, peak_roll_rate: likewise\n"
-            "  impacts:                          # the simulated impacts, in order\n"
+            "  impacts:                          # the simulated impacts, in order; dvy, dvz, dw\n"
+            "                                    # are set beside each one's net change over dt\n"
             "    - {impact: 1, time: {value: 0.16 s, uncertainty: 0.02 s},\n"
             "       vy: {value: 29.5 mph, uncertainty: 0.7 mph}, vz: ..., w: ..., dvy: ..., dvz: ..., dw: ...}\n\n");
     rs_option_value values[CALIBRATE_OPTION_COUNT];
@@ -166,9 +167,10 @@ static double simulated(const target *t, const rs_batch_result *r, bool *missing
         case T_IMPACT_VY: return m->model.before.ground;
         case T_IMPACT_VZ: return m->model.before.vertical;
         case T_IMPACT_W: return m->model.before.roll_rate;
-        case T_IMPACT_DVY: return m->result.change.ground;
-        case T_IMPACT_DVZ: return m->result.change.vertical;
-        default: return m->result.change.roll_rate;
+        /* what the vehicle did over dt, as a measurement sees it (impacts.csv net_*) */
+        case T_IMPACT_DVY: return m->net_change.ground;
+        case T_IMPACT_DVZ: return m->net_change.vertical;
+        default: return m->net_change.roll_rate;
         }
     }
     switch (t->kind) {
