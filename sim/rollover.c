@@ -166,7 +166,7 @@ static int roll_plane(const double R[9], const double n[3], double l[3], double 
 }
 
 /* The roll angle about l from upright: z_v = cos(theta) n - sin(theta) t. */
-static double roll_angle(const double R[9])
+double rs_roll_angle(const double R[9])
 {
     const double up[3] = {0, 0, 1};
     double l[3], t[3];
@@ -955,8 +955,6 @@ static int add_sample(run_context *c, const rs_body_state *s, double roll, bool 
     return 0;
 }
 
-/* Samples at the trajectory rate between a and b: positions on the parabola in flight (exact)
- * or linear in contact, orientation by normalised linear quaternion blend, rates linear. */
 /* The impacts' share of a flight from `from` to t: what their constant rates added to the
  * velocity, the angular velocity and the position by t (as apply_pulses adds them). */
 static void pulse_motion(const run_context *c, double from, double t, double dv[3], double dw[3],
@@ -978,8 +976,9 @@ static void pulse_motion(const run_context *c, double from, double t, double dv[
 
 /* Samples from a to b at the trajectory rate. In flight, the CG on its parabola with the impacts'
  * constant-rate share (exact: an impact's samples are where the body was), the angular velocity
- * between the ends with the impacts' share exact; in contact, between the step's ends. Called
- * before the step's finished impacts are dropped. */
+ * between the ends with the impacts' share exact; in contact, between the step's ends. The
+ * orientation by normalised linear quaternion blend, the accumulated roll linear. Called before
+ * the step's finished impacts are dropped. */
 static void record_between(run_context *c, const rs_body_state *a, const rs_body_state *b,
                            double roll_a, double roll_b, bool flight)
 {
@@ -1029,7 +1028,7 @@ static void track_roll(run_context *c, const rs_body_state *s)
     const double up[3] = {0, 0, 1};
     rs_quat_to_matrix(s->orientation, R);
     double previous = wrap_angle(c->roll);
-    c->roll += wrap_angle(roll_angle(R) - previous);
+    c->roll += wrap_angle(rs_roll_angle(R) - previous);
     rs_outcome *o = &c->run->outcome;
     if (roll_plane(R, up, l, t) == 0 && c->tripped) {
         double rate = fabs(rs_dot(s->angular_velocity, l));
@@ -1184,7 +1183,7 @@ static int start(run_context *c, rs_body_state *s)
     }
     double R[9];
     rs_quat_to_matrix(s->orientation, R);
-    c->roll = roll_angle(R);
+    c->roll = rs_roll_angle(R);
     run->outcome.release = *s;
     run->outcome.energy_initial = mechanical_energy(c, s);
     if (run->record_trajectory) {

@@ -113,6 +113,11 @@ typedef struct rs_run {
     char error[256];
 } rs_run;
 
+/* The roll angle of an orientation (world from vehicle, row-major), rad in (-pi, pi]: the angle
+ * of the vehicle's z axis from up about l, the horizontal direction of its x axis (the
+ * trajectory's roll column accumulates it); 0 with the nose straight up or down. */
+double rs_roll_angle(const double R[9]);
+
 /* The state at release (the launch model); 0 or -1 with run->error. */
 int rs_release_state(const rs_scenario *scenario, rs_body_state *state, char *err, size_t errlen);
 

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "sim/rollover.h"
+#include "sim/vec3.h"
 #include "tests/cli_run.h"
 #include "tests/scenario_helpers.h"
 #include "tests/temp_dir.h"
@@ -366,8 +367,10 @@ static void test_gaps_are_reported_not_bridged(void **state)
  * where the stencils lie in free flight the recovery is exact to the recording.
  *
  * Every logged impact is checked so, with the log's own windows (--impact t0:t1) and with the
- * windows analyze finds by itself from the vertical force, at the default step (40 ms) and at a
- * short one (10 ms), where the stencils average less sustained contact in. Every measured window
+ * windows analyze finds by itself from the vertical force (a window that holds several impacts
+ * against their combined change), at the default step (40 ms) and at a short one (10 ms), where
+ * the stencils average less sustained contact in; at 31 and 25 mph, and at 31 mph with the
+ * impulse in two phases (settings.impulse = phased: the log's windows only). Every measured window
  * is also checked against the trajectory's recorded velocities at its pre- and post-impact
  * times. */
 
@@ -401,15 +404,28 @@ static void free_round_trip(round_trip *rt)
     free(rt->scenario);
 }
 
+/* The rate of the trajectory's roll angle (rs_roll_angle) at a sample: that angle after the
+ * sample's angular velocity has turned the body for a microsecond. */
+static double roll_angle_rate(const rs_trajectory_sample *s)
+{
+    const double delta = 1e-6;
+    double R[9], w[3], turned[4];
+    rs_quat_to_matrix(s->orientation, R);
+    rs_rotate(R, s->body_rates, w);
+    memcpy(turned, s->orientation, sizeof turned);
+    double turn[3] = {w[0] * delta, w[1] * delta, w[2] * delta}, R2[9];
+    rs_quat_turn(turned, turn);
+    rs_quat_to_matrix(turned, R2);
+    return remainder(rs_roll_angle(R2) - rs_roll_angle(R), 2.0 * M_PI) / delta;
+}
+
 /* The recorded roll-plane velocity of a trajectory sample as analyze measures it: v_y along
- * t(yaw), v_z, and the rate of the roll angle, which for z-y-x angles and body rates (p, q, r)
- * is p + (q sin(roll) + r cos(roll)) tan(pitch). */
+ * t(yaw), v_z, and the rate of the roll angle. */
 static void recorded_velocity(const rs_trajectory_sample *s, double v[3])
 {
-    const double *w = s->body_rates;
     v[0] = -sin(s->yaw) * s->velocity[0] + cos(s->yaw) * s->velocity[1];
     v[1] = s->velocity[2];
-    v[2] = w[0] + (w[1] * sin(s->roll) + w[2] * cos(s->roll)) * tan(s->pitch);
+    v[2] = roll_angle_rate(s);
 }
 
 static const rs_trajectory_sample *sample_at(const rs_run *run, double time, bool impact)
@@ -579,26 +595,28 @@ typedef struct log_check {
     double smoothing[3];         /* S_pre + S_post on dVy, dVz, dw */
 } log_check;
 
-/* A measured impact against the log: the net changes and the velocities before. */
-static log_check check_against_log(const round_trip *rt, const rs_impact_record *r,
-                                   const cJSON *m, int impact, double step)
+/* A measured window against the log: the change from the first impact's start to the last's
+ * end (one impact's net change; for a window that holds several, as a detector may merge
+ * impacts a few ms apart, the recorded velocity at the last one's start plus its net change, less
+ * that at the first one's start), and the velocities before the first. */
+static log_check check_against_log(const round_trip *rt, const rs_impact_record *first,
+                                   const rs_impact_record *last, const cJSON *m,
+                                   const char *where, double step)
 {
     double pre = number(m, "pre_time"), post = number(m, "post_time"), span = post - pre;
-    double dt = r->model.contact.duration, t1 = r->time + dt;
+    double t0 = first->time, t1 = last->time + last->model.contact.duration;
     double v0[3], v1[3], b_pre[3], b_post[3], s_pre[3], s_post[3];
-    edge_velocity(&rt->run, r, false, v0);
-    edge_velocity(&rt->run, r, true, v1);
-    stencil_bound(rt, pre, step, r->time, v0, b_pre, s_pre);
+    edge_velocity(&rt->run, first, false, v0);
+    edge_velocity(&rt->run, last, true, v1);
+    stencil_bound(rt, pre, step, t0, v0, b_pre, s_pre);
     stencil_bound(rt, post, step, t1, v1, b_post, s_post);
-    const rs_roll_plane_velocity *net = &r->net_change, *before = &r->model.before;
-    char where[48];
-    snprintf(where, sizeof where, "log impact %d", impact);
-    expect_within("dVy", where, number(m, "dvy"), net->ground, b_pre[0] + b_post[0], 1.0);
-    expect_within("dVz", where, number(m, "dvz"), net->vertical - G * (span - dt),
+    const rs_roll_plane_velocity *before = &first->model.before;
+    expect_within("dVy", where, number(m, "dvy"), v1[0] - v0[0], b_pre[0] + b_post[0], 1.0);
+    expect_within("dVz", where, number(m, "dvz"), v1[1] - v0[1] - G * (span - (t1 - t0)),
                   b_pre[1] + b_post[1], 1.0);
-    expect_within("dw", where, number(m, "dw"), net->roll_rate, b_pre[2] + b_post[2], DEGREE);
+    expect_within("dw", where, number(m, "dw"), v1[2] - v0[2], b_pre[2] + b_post[2], DEGREE);
     expect_within("vy_i", where, number(m, "vy_i"), before->ground, b_pre[0], 1.0);
-    expect_within("vz_i", where, number(m, "vz_i"), before->vertical - G * (pre - r->time),
+    expect_within("vz_i", where, number(m, "vz_i"), before->vertical - G * (pre - t0),
                   b_pre[1], 1.0);
     /* The log's w is omega . l; the roll angle's rate differs from it by the pitch and yaw
      * rates' share: the state just before the touchdown says by how much. */
@@ -671,10 +689,27 @@ static round_trip_tally check_impacts(const round_trip *rt, const cJSON *json, c
                       r->undisturbed ? "undisturbed" : "sustained contact during it",
                       1000.0 * (number(m, "window_start") - r->time),
                       1000.0 * (number(m, "window_end") - r->time - r->model.contact.duration));
-        log_check c = check_against_log(rt, r, m, index + 1, step);
-        assert_false(tally.seen[index]);   /* one window per logged impact */
-        tally.seen[index] = true;
-        tally.measured++;
+        /* The logged impacts the window holds (more than 2 ms of each inside it). */
+        int first = index, last = index;
+        double ws = number(m, "window_start"), we = number(m, "window_end");
+        for (int i = 0; i < rt->run.impact_count; i++) {
+            const rs_impact_record *q = &rt->run.impacts[i];
+            double inside = fmin(we, q->time + q->model.contact.duration) - fmax(ws, q->time);
+            if (inside > 2e-3) {
+                first = i < first ? i : first;
+                last = i > last ? i : last;
+            }
+        }
+        char where[48];
+        if (first == last) snprintf(where, sizeof where, "log impact %d", first + 1);
+        else snprintf(where, sizeof where, "log impacts %d-%d", first + 1, last + 1);
+        log_check c = check_against_log(rt, &rt->run.impacts[first], &rt->run.impacts[last], m,
+                                        where, step);
+        for (int i = first; i <= last; i++) {
+            assert_false(tally.seen[i]);   /* one window per logged impact */
+            tally.seen[i] = true;
+            tally.measured++;
+        }
         if (c.smoothing[0] < 1e-3 && c.smoothing[1] < 1e-3 && c.smoothing[2] < 0.1 * DEGREE)
             tally.free_flight++;
     }
@@ -697,13 +732,16 @@ static void log_windows(const rs_run *run, char *windows, size_t size)
 /* Analyses the run's trajectory with detected windows and with the log's windows at a step;
  * every logged impact must be measured and checked each way. Returns how many of the checks
  * had their stencils in free flight. */
-static int round_trip_at(const round_trip *rt, const char *step)
+static int round_trip_at(const round_trip *rt, const char *step, bool detect)
 {
     assert_true(rt->run.impact_count <= 64);
-    cJSON *detected = analyze_json(rt, step, (const char *const[]){NULL});
-    round_trip_tally found = check_impacts(rt, detected, "detected windows (F_vertical/W > 1.5)");
-    cJSON_Delete(detected);
-    assert_int_equal(found.measured, rt->run.impact_count);
+    round_trip_tally found = {0};
+    if (detect) {
+        cJSON *detected = analyze_json(rt, step, (const char *const[]){NULL});
+        found = check_impacts(rt, detected, "detected windows (F_vertical/W > 1.5)");
+        cJSON_Delete(detected);
+        assert_int_equal(found.measured, rt->run.impact_count);
+    }
 
     char windows[2048];
     log_windows(&rt->run, windows, sizeof windows);
@@ -727,8 +765,8 @@ static void test_round_trip_of_a_simulated_rollover(void **state)
     print_message("J2114, Ford SUV, 31 mph (configs/scenarios/j2114-ford-suv.yaml)\n");
     simulate_and_write(dir, NULL, 0, &rt);
     assert_true(rt.run.impact_count >= 3);
-    free_flight += round_trip_at(&rt, "40ms");
-    free_flight += round_trip_at(&rt, "10ms");
+    free_flight += round_trip_at(&rt, "40ms", true);
+    free_flight += round_trip_at(&rt, "10ms", true);
     free_round_trip(&rt);
 
     /* At 25 mph: more impacts, and one during which the far side's wheels join in. The files
@@ -737,12 +775,23 @@ static void test_round_trip_of_a_simulated_rollover(void **state)
     dir->count -= 2;
     simulate_and_write(dir, (const char *const[]){"launch.speed=25mph"}, 1, &rt);
     assert_true(rt.run.impact_count >= 5);
-    free_flight += round_trip_at(&rt, "40ms");
-    free_flight += round_trip_at(&rt, "10ms");
+    free_flight += round_trip_at(&rt, "40ms", true);
+    free_flight += round_trip_at(&rt, "10ms", true);
     free_round_trip(&rt);
 
-    /* Not a bound that is loose everywhere: many recoveries are exact to the recording (19 of
-     * the 44 checks when this was written). */
+    /* The impulse in its two phases (settings.impulse = phased): the same bound holds for the
+     * log's windows. A force threshold sees the two phases' very different forces as one
+     * window or two, and may merge impacts that follow closely, so detection is not asked
+     * to give one window per impact here. */
+    print_message("the same at 31 mph with settings.impulse = phased\n");
+    dir->count -= 2;
+    simulate_and_write(dir, (const char *const[]){"settings.impulse=phased"}, 1, &rt);
+    free_flight += round_trip_at(&rt, "40ms", false);
+    free_flight += round_trip_at(&rt, "10ms", false);
+    free_round_trip(&rt);
+
+    /* Not a bound that is loose everywhere: many recoveries are exact to the recording (25 of
+     * the 52 checks when this was written). */
     assert_true(free_flight >= 8);
 }
 
