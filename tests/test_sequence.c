@@ -86,6 +86,29 @@ static void test_flight_follows_the_parabola(void **state)
  * times far from the ground): angular momentum is conserved to 1 % and rotational energy to 1 %
  * (ODE's integrator loses energy in proportion to the step, shared/docs/deps.md: about 0.75 %
  * at 1 ms here). */
+/* Rolling freely about its x axis (a principal axis of the Ford's inertia) at 300 deg/s, high
+ * up, the vehicle turns by exactly the rate times the time: ODE's finite rotation mode. Its
+ * default first-order update would turn it by 2 atan(w h / 2) per step of h, short by
+ * (w h)^2 / 12: 0.27 deg a second at the 20 ms steps far from the ground. */
+static void test_free_roll_turns_by_rate_times_time(void **state)
+{
+    (void)state;
+    rs_scenario *sc = scenario_ok("type: initial\nvehicle: " FORD_SUV "\n"
+                                  "initial: {position: [0, 0, 200 m], velocity: [0, 0, 0],\n"
+                                  "          body_rates: [300 deg/s, 0, 0]}\n"
+                                  "settings: {max_time: 1 s}\n");
+    assert_close(sc->vehicle.inertia[0][1], 0.0, 0.0);
+    assert_close(sc->vehicle.inertia[0][2], 0.0, 0.0);
+    rs_run run = {0};
+    simulate_ok(sc, &run);
+    assert_int_equal(run.outcome.end, RS_END_MAX_TIME);
+    double time = run.outcome.rest.time - run.outcome.release.time;
+    assert_true(time >= 1.0);
+    assert_close(run.outcome.total_roll, 300.0 * DEGREE * time, 0.001 * DEGREE);
+    rs_run_free(&run);
+    free(sc);
+}
+
 static void test_free_tumbling_conserves_angular_momentum(void **state)
 {
     (void)state;
@@ -428,6 +451,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_flight_follows_the_parabola),
         cmocka_unit_test(test_free_tumbling_conserves_angular_momentum),
+        cmocka_unit_test(test_free_roll_turns_by_rate_times_time),
         cmocka_unit_test(test_touchdown_time_and_part),
         cmocka_unit_test(test_logged_impacts_satisfy_the_model),
         cmocka_unit_test(test_energy_bookkeeping),
