@@ -671,7 +671,10 @@ static round_trip_tally check_impacts(const round_trip *rt, const cJSON *json, c
     print_message("%s, step %.0f ms:\n", how, 1000.0 * step);
     cJSON_ArrayForEach(m, impacts) {
         const cJSON *sim = cJSON_GetObjectItemCaseSensitive(m, "simulated");
-        print_message("  window %.3f-%.3f s\n", number(m, "window_start"), number(m, "window_end"));
+        const cJSON *crowded = cJSON_GetObjectItemCaseSensitive(m, "neighbour_in_stencils");
+        print_message("  window %.3f-%.3f s%s\n", number(m, "window_start"),
+                      number(m, "window_end"),
+                      cJSON_IsTrue(crowded) ? " (another impact in its stencils)" : "");
         check_against_trajectory(rt, m, step);
         if (!cJSON_IsObject(sim)) {
             print_message("    no logged impact overlaps it (sustained contact above 1.5 W)\n");
@@ -818,6 +821,43 @@ static void write_tracked_csv(temp_dir *dir, const char *name, const char *heade
     free(text);
 }
 
+/* Impacts closer than two steps share samples: the one's post-impact stencil holds part of the
+ * next. analyze marks both, and a step short enough to keep them apart marks neither. */
+static void test_neighbouring_impacts_are_marked(void **state)
+{
+    temp_dir *dir = *state;
+    char path[192];
+    write_tracked_csv(dir, "close.csv", "t_s,x_ft,y_ft,z_ft,roll_deg,pitch_deg,yaw_deg", -1, path,
+                      sizeof path);
+    static const char *const steps[2] = {"40ms", "20ms"};
+    static const bool expected[2][3] = {{true, true, false}, {false, false, false}};
+    for (int k = 0; k < 2; k++) {
+        cli_run run = run_cli((const char *const[]){"analyze", path, "--step", steps[k],
+                                                    "--impact", "0.5:0.55,0.6:0.65,1.2:1.25",
+                                                    "--json", NULL});
+        if (run.status != RS_EXIT_OK) fail_msg("status %d: %s", run.status, run.err);
+        cJSON *json = cJSON_Parse(run.out);
+        assert_non_null(json);
+        const cJSON *impacts = cJSON_GetObjectItemCaseSensitive(json, "impacts");
+        assert_int_equal(cJSON_GetArraySize(impacts), 3);
+        for (int i = 0; i < 3; i++) {
+            const cJSON *flag = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(impacts, i),
+                                                                 "neighbour_in_stencils");
+            assert_true(cJSON_IsBool(flag));
+            assert_int_equal(cJSON_IsTrue(flag), expected[k][i]);
+        }
+        cJSON_Delete(json);
+        free_run(&run);
+    }
+    cli_run run = run_cli((const char *const[]){"analyze", path, "--impact",
+                                                "0.5:0.55,0.6:0.65,1.2:1.25", NULL});
+    assert_int_equal(run.status, RS_EXIT_OK);
+    assert_contains(run.out, " 1! ");
+    assert_contains(run.out, " 3  ");
+    assert_contains(run.out, "! another impact lies within one step of its window");
+    free_run(&run);
+}
+
 static void test_reads_a_tracked_csv(void **state)
 {
     temp_dir *dir = *state;
@@ -920,6 +960,8 @@ int main(void)
         cmocka_unit_test(test_unwraps_a_wrapped_roll),
         cmocka_unit_test(test_gaps_are_reported_not_bridged),
         cmocka_unit_test_setup_teardown(test_round_trip_of_a_simulated_rollover, make_temp_dir,
+                                        remove_temp_dir),
+        cmocka_unit_test_setup_teardown(test_neighbouring_impacts_are_marked, make_temp_dir,
                                         remove_temp_dir),
         cmocka_unit_test_setup_teardown(test_reads_a_tracked_csv, make_temp_dir,
                                         remove_temp_dir),

@@ -88,7 +88,9 @@ void rs_help_analyze(FILE *out)
             "sustained contact during it, what a camera sees; dE is the model's eq. 5), the\n"
             "simulation referred to the measured pre/post times by free flight (v_z,i by\n"
             "-g (pre - time), dVz by -g (span - dt)), and the differences are given in units of\n"
-            "the measurement uncertainty.\n\n");
+            "the measurement uncertainty. An impact whose stencils another impact's window\n"
+            "reaches into is marked '!' (neighbour_in_stencils in --json and --csv): its values\n"
+            "hold part of that one.\n\n");
     rs_option_value values[ANALYZE_OPTION_COUNT];
     rs_option_set set = {"analyze", analyze_options, ANALYZE_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
@@ -542,6 +544,7 @@ typedef struct analysis {
     int skipped_count;
     simulated_impacts *sim;      /* --compare, else NULL */
     int match[MAX_IMPACTS];      /* index into sim, -1 */
+    bool crowded[MAX_IMPACTS];   /* another impact reaches into its pre- or post-impact stencil */
     rs_impact_comparison comparison[MAX_IMPACTS];
 } analysis;
 
@@ -563,6 +566,25 @@ static int measure_impacts(analysis *a, const rs_impact_window *windows, int cou
         a->skipped_count++;
     }
     return 0;
+}
+
+/* Whether another impact's window reaches into impact i's pre-impact stencil [pre - step, window
+ * start] or its post-impact one [window end, post + step]: its changes then hold part of that
+ * impact, which a shorter step may keep out. */
+static void mark_crowded(analysis *a)
+{
+    double h = a->series.step;
+    for (int i = 0; i < a->impact_count; i++) {
+        const rs_measured_impact *m = &a->impact[i];
+        a->crowded[i] = false;
+        for (int j = 0; j < a->impact_count; j++) {
+            const rs_impact_window *w = &a->impact[j].window;
+            if (j == i) continue;
+            if ((w->end > m->pre_time - h && w->start < m->window.start) ||
+                (w->start < m->post_time + h && w->end > m->window.end))
+                a->crowded[i] = true;
+        }
+    }
 }
 
 static void compare_impacts(analysis *a)
@@ -698,8 +720,8 @@ static void print_impact_row(FILE *out, const analysis *a, int i)
         snprintf(c[7], sizeof c[7], "%.1f ± %.1f", 100.0 * m->energy_loss_fraction.value,
                  100.0 * m->energy_loss_fraction.uncertainty);
     }
-    fprintf(out, "%-3d %-15s %-15s %6.2f %15s %15s %17s %15s %15s %17s %19s %13s\n", i + 1,
-            window, times, m->peak_vertical_force, c[0], c[1], c[2], c[3], c[4], c[5], c[6],
+    fprintf(out, "%2d%c %-15s %-15s %6.2f %15s %15s %17s %15s %15s %17s %19s %13s\n", i + 1,
+            a->crowded[i] ? '!' : ' ', window, times, m->peak_vertical_force, c[0], c[1], c[2], c[3], c[4], c[5], c[6],
             c[7]);
 }
 
@@ -719,7 +741,15 @@ static void print_impacts(FILE *out, const analysis *a)
         fprintf(out, "  only the first %d windows are measured\n", MAX_IMPACTS);
     if (a->impact_count == 0) return;
     print_table_header(out, a);
-    for (int i = 0; i < a->impact_count; i++) print_impact_row(out, a, i);
+    int crowded = 0;
+    for (int i = 0; i < a->impact_count; i++) {
+        print_impact_row(out, a, i);
+        crowded += a->crowded[i];
+    }
+    if (crowded > 0)
+        fprintf(out, "  ! another impact lies within one step of its window, in its pre- or "
+                     "post-impact stencil: its values hold part of that impact (a shorter --step "
+                     "may separate them)\n");
 }
 
 static void print_comparison_line(FILE *out, const char *label, rs_measured m, double sim,
@@ -807,7 +837,7 @@ static void print_csv_header(FILE *out, const analysis *a)
         fprintf(out, ",sim_impact,sim_vy_i_%s,sim_vz_i_%s,sim_w_i_degps,sim_dvy_%s,sim_dvz_%s,"
                      "sim_dw_degps,sim_de_%s,z_vy_i,z_vz_i,z_w_i,z_dvy,z_dvz,z_dw,z_de",
                 v, v, v, v, e);
-    fprintf(out, "\n");
+    fprintf(out, ",neighbour_in_stencils\n");
 }
 
 static void csv_measured(FILE *out, rs_measured m, rs_dimension dim, rs_unit_system u)
@@ -875,7 +905,7 @@ static void print_csv(FILE *out, const analysis *a)
             }
         }
         if (a->sim) print_csv_comparison(out, a, i);
-        fprintf(out, "\n");
+        fprintf(out, ",%d\n", a->crowded[i] ? 1 : 0);
     }
 }
 
@@ -949,6 +979,7 @@ static cJSON *impact_json(const analysis *a, int i)
         add_measured(o, "de", m->energy_loss);
         add_measured(o, "de_fraction", m->energy_loss_fraction);
     }
+    cJSON_AddBoolToObject(o, "neighbour_in_stencils", a->crowded[i]);
     if (a->sim) cJSON_AddItemToObject(o, "simulated", comparison_json(a, i));
     return o;
 }
@@ -1115,6 +1146,7 @@ static int run_analysis(const rs_option_set *set, analysis *a, FILE *out, FILE *
 {
     int status = find_impacts(set, a, err);
     if (status != RS_EXIT_OK) return status;
+    mark_crowded(a);
     if (rs_option_is_set(set, "compare")) {
         char message[768];
         a->sim = malloc(sizeof *a->sim);
