@@ -54,6 +54,8 @@ typedef struct run_context {
     mode mode;
     impact_pulse pulses[MAX_PULSES];
     int pulse_count;
+    dJointFeedback feedback[MAX_CONTACTS];   /* the contact joints' forces in the last step */
+    int feedback_count;
     bool touching[RS_VEHICLE_MAX_PARTS];   /* in sustained contact at the last step */
     double roll;                           /* accumulated roll, rad */
     double trip_position[3];
@@ -867,6 +869,24 @@ static void add_contact_joint(run_context *c, const rs_body_state *s, const cont
     contact.geom.depth = cp->depth;
     dJointID joint = dJointCreateContact(c->world, c->contacts, &contact);
     dJointAttach(joint, c->body, 0);
+    if (c->feedback_count < MAX_CONTACTS) dJointSetFeedback(joint, &c->feedback[c->feedback_count++]);
+}
+
+/* The work the contact joints' forces did on the body over a step of h, from their feedback:
+ * F . (v0 + v1) / 2 h + T . (w0 + w1) / 2 h with the velocities before and after ODE's step
+ * (the force and torque constant over it). */
+static double contact_work(const run_context *c, const rs_body_state *before,
+                           const rs_body_state *after, double h)
+{
+    double work = 0.0;
+    for (int i = 0; i < c->feedback_count; i++) {
+        const dJointFeedback *f = &c->feedback[i];
+        for (int k = 0; k < 3; k++)
+            work += 0.5 * h * (f->f1[k] * (before->velocity[k] + after->velocity[k]) +
+                               f->t1[k] * (before->angular_velocity[k] +
+                                           after->angular_velocity[k]));
+    }
+    return work;
 }
 
 /* A part newly touching in sustained contact may hit hard (a roof coming down while the car
@@ -885,10 +905,11 @@ static void impacts_in_contact(run_context *c, rs_body_state *s)
     }
 }
 
-/* One step of sustained contact from s. */
-static void contact_step(run_context *c, rs_body_state *s, double h, double work[MAX_PULSES])
+/* One step of sustained contact from s; returns the work its contact forces did. */
+static double contact_step(run_context *c, rs_body_state *s, double h, double work[MAX_PULSES])
 {
     set_state(c, s);
+    c->feedback_count = 0;
     rs_part_pose pose;
     pose_of(s, &pose);
     const double *clearance = clearances(c, s);
@@ -916,10 +937,13 @@ static void contact_step(run_context *c, rs_body_state *s, double h, double work
     if (count > 0 && c->pulse_count > 0) c->run->impacts[c->pulses[0].impact].undisturbed = false;
     dWorldStep(c->world, h);   /* the direct LCP: deterministic (QuickStep reorders at random) */
     dJointGroupEmpty(c->contacts);
+    rs_body_state before = *s;
     double t = s->time;
     get_state(c, t + h, s);
+    double forces = contact_work(c, &before, s, h);
     apply_pulses(c, t, h, s, work);
     set_state(c, s);
+    return forces;
 }
 
 /* ---- trajectory and outcome ------------------------------------------------------------- */
@@ -1264,12 +1288,15 @@ static bool advance_in_contact(run_context *c, rs_body_state *s, double *rest_ti
     if (c->run->impact_count > impact_count && c->run->record_trajectory)
         add_sample(c, &previous, roll, true);
     double h = contact_step_size(c, s->time);
-    contact_step(c, s, h, work);
+    double forces = contact_step(c, s, h, work);
     double at_once = 0.0, pulses = total_work(c, work);   /* what impacts did in the step */
     for (int i = impact_count; i < c->run->impact_count; i++)
         at_once += c->run->impacts[i].energy_dissipated;
     accept_pulses(c, work, s);
-    o->energy_contact += energy - mechanical_energy(c, s) - at_once + pulses;
+    /* The contact forces' own work is what sustained contact took; what the step changed
+     * beyond it, and beyond the impacts' share, is the integration's error. */
+    o->energy_contact -= forces;
+    o->energy_contact_drift += mechanical_energy(c, s) - energy + at_once - pulses - forces;
     o->steps++;
     track_roll(c, s);
     record_between(c, &previous, s, roll, c->roll, false);

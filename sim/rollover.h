@@ -95,8 +95,11 @@ typedef struct rs_outcome {
     double peak_roll_rate_time;
     double energy_initial, energy_final;            /* kinetic + potential (CG height), J */
     double energy_impacts;           /* removed by impacts */
-    double energy_contact;           /* removed in sustained contact (sliding, settling) */
+    double energy_contact;           /* removed in sustained contact (sliding, settling): the
+                                      * work of the contact forces, from ODE's joint feedback */
     double energy_flight_drift;      /* gained (+) or lost by flight integration */
+    double energy_contact_drift;     /* gained (+) or lost by the contact steps' integration
+                                      * beyond the work of their forces */
     double max_penetration;          /* deepest overlap seen, m (a diagnostic) */
     int steps;
     uint64_t state_hash;

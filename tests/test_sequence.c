@@ -234,26 +234,44 @@ static void test_logged_impacts_satisfy_the_model(void **state)
     free(sc);
 }
 
-/* Energy: at rest below launch; each term measured on its own (the impacts' work on the body,
- * the change across sustained-contact steps, the flight integrator's drift) and together they
- * account for initial - final to 0.1 %; contact and impacts take energy, never give it. */
-static void test_energy_bookkeeping(void **state)
+/* Energy: at rest below launch. Each term is measured on its own: the impacts' work on the body
+ * (their pulses), the contact forces' work (ODE's joint feedback: force times the step's mean
+ * velocity, torque times its mean angular velocity), and the integrators' drift, what the steps
+ * changed beyond those works. The account is then an identity; what can be false is that the
+ * impacts and the contact forces take energy and never give it, and that the drift is small:
+ * under 0.1 % of the launch energy in flight and, for ODE's first-order contact steps, under
+ * 1 % of it and 5 % of the contact work. */
+static void check_energy(const char *const *sets, int n)
 {
-    (void)state;
-    rs_scenario *sc = default_scenario(NULL, 0);
+    rs_scenario *sc = default_scenario(sets, n);
     rs_run run = {0};
     simulate_ok(sc, &run);
     const rs_outcome *o = &run.outcome;
+    print_message("%s: initial %.0f J = final %.0f + impacts %.0f + contact %.0f - drift %.0f "
+                  "(flight) %.0f (contact steps)\n", n ? sets[0] : "default", o->energy_initial,
+                  o->energy_final, o->energy_impacts, o->energy_contact, o->energy_flight_drift,
+                  o->energy_contact_drift);
     assert_close(o->energy_initial, energy_of(sc, &o->release), 1e-9 * o->energy_initial);
     assert_close(o->energy_final, energy_of(sc, &o->rest), 1e-9 * o->energy_initial);
     assert_true(o->energy_final < o->energy_initial);
-    double accounted = o->energy_final + o->energy_impacts + o->energy_contact - o->energy_flight_drift;
-    assert_close(accounted, o->energy_initial, 1e-3 * o->energy_initial);
+    double accounted = o->energy_final + o->energy_impacts + o->energy_contact -
+                       o->energy_flight_drift - o->energy_contact_drift;
+    assert_close(accounted, o->energy_initial, 1e-6 * o->energy_initial);
     assert_true(o->energy_impacts > 0.0);
-    assert_true(o->energy_contact > -1e-3 * o->energy_initial);
+    assert_true(o->energy_contact > 0.0);
     assert_true(fabs(o->energy_flight_drift) < 1e-3 * o->energy_initial);
+    assert_true(fabs(o->energy_contact_drift) < 1e-2 * o->energy_initial);
+    assert_true(fabs(o->energy_contact_drift) < 0.05 * o->energy_contact);
     rs_run_free(&run);
     free(sc);
+}
+
+static void test_energy_bookkeeping(void **state)
+{
+    (void)state;
+    check_energy(NULL, 0);
+    check_energy((const char *const[]){"launch.speed=25mph"}, 1);
+    check_energy((const char *const[]){"launch.speed=33mph"}, 1);
 }
 
 static void run_default(const char *const *sets, int n, rs_run *run)

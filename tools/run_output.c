@@ -118,6 +118,7 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
     cJSON_AddNumberToObject(j, "energy_impacts_j", o->energy_impacts);
     cJSON_AddNumberToObject(j, "energy_contact_j", o->energy_contact);
     cJSON_AddNumberToObject(j, "energy_flight_drift_j", o->energy_flight_drift);
+    cJSON_AddNumberToObject(j, "energy_contact_drift_j", o->energy_contact_drift);
     cJSON_AddNumberToObject(j, "max_penetration_m", o->max_penetration);
     cJSON_AddNumberToObject(j, "steps", o->steps);
     cJSON_AddItemToObject(j, "settings", settings_json(sc));
@@ -199,8 +200,11 @@ void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, rs
             rs_format_quantity(b, sizeof b, o->energy_final, RS_DIM_ENERGY, u, 0),
             rs_format_quantity(c, sizeof c, o->energy_impacts, RS_DIM_ENERGY, u, 0),
             rs_format_quantity(d, sizeof d, o->energy_contact, RS_DIM_ENERGY, u, 0));
-    fprintf(out, " - flight drift %s\n",
-            rs_format_quantity(a, sizeof a, o->energy_flight_drift, RS_DIM_ENERGY, u, 0));
+    fprintf(out, " - integration drift %s (flight %s, contact steps %s)\n",
+            rs_format_quantity(a, sizeof a, o->energy_flight_drift + o->energy_contact_drift,
+                               RS_DIM_ENERGY, u, 0),
+            rs_format_quantity(b, sizeof b, o->energy_flight_drift, RS_DIM_ENERGY, u, 0),
+            rs_format_quantity(c, sizeof c, o->energy_contact_drift, RS_DIM_ENERGY, u, 0));
     char hash[17];
     rs_format_state_hash(o->state_hash, hash);
     fprintf(out, "  state hash %s\n", hash);
