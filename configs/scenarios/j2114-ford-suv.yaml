@@ -27,7 +27,7 @@ settings:                    # the model settings (docs/sequence.md); these are 
   pose_fraction: 0.25        # (calibrated: docs/validation.md)
   point_rule: pressure       # the contact point at the centre of pressure of the penetration
   impulse: spread            # the impulse acts at a constant rate over the impact duration dt
-                             # (instant, literal: docs/sequence.md)
+                             # (phased, instant, literal: docs/sequence.md)
   impact_speed_ratio: 1.0    # an impact when (1+e)|v_zc| >= 1.0 g dt and |v_zc| >= 0.3 m/s;
   sustained_contact_speed: 0.3 m/s   # slower touchdowns are sustained contact (docs/sequence.md)
   free_rolling_wheels: false # the test vehicle's wheels are taken as locked (in park): they
