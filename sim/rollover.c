@@ -1126,10 +1126,28 @@ static uint64_t state_hash(const rs_run *run)
     return h;
 }
 
+/* The deepest overlap of any part with the ground in s: a diagnostic of the end state. */
+static void end_penetration(const run_context *c, const rs_body_state *s, rs_outcome *o)
+{
+    rs_part_pose pose;
+    pose_of(s, &pose);
+    o->rest_penetration = 0.0;
+    o->rest_penetration_part = -1;
+    for (int i = 0; i < c->sc->vehicle.part_count; i++) {
+        rs_ground_contact touch;
+        if (rs_ground_part_contact(&c->sc->ground, &c->sc->vehicle.parts[i], &pose, &touch) &&
+            touch.depth > o->rest_penetration) {
+            o->rest_penetration = touch.depth;
+            o->rest_penetration_part = i;
+        }
+    }
+}
+
 static void finish_outcome(run_context *c, const rs_body_state *s, rs_run_end end)
 {
     rs_outcome *o = &c->run->outcome;
     o->end = end;
+    end_penetration(c, s, o);
     o->total_roll = c->roll;
     o->quarter_turns = (int)lround(fabs(c->roll) / (0.5 * M_PI));
     o->rest_orientation = rest_orientation(s, c->roll);

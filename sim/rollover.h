@@ -101,6 +101,8 @@ typedef struct rs_outcome {
     double energy_contact_drift;     /* gained (+) or lost by the contact steps' integration
                                       * beyond the work of their forces */
     double max_penetration;          /* deepest overlap seen, m (a diagnostic) */
+    double rest_penetration;         /* the deepest overlap of any part at the end, m */
+    int rest_penetration_part;       /* that part, or -1 when none overlaps */
     int steps;
     uint64_t state_hash;
     rs_body_state release, rest;

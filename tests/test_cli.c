@@ -1021,6 +1021,22 @@ static void test_run_units_us_trajectory_header(void **state)
     cli_run run = run_cli((const char *const[]){"run", RUN_SCENARIO, "--out", dir->path,
                                                 "--units", "us", NULL});
     assert_succeeded(&run);
+    /* The report says what the summary holds: the end state's deepest overlap, in its units. */
+    char *summary_text = read_whole_file(summary);
+    cJSON *json = cJSON_Parse(summary_text);
+    free(summary_text);
+    assert_non_null(json);
+    double depth = cJSON_GetObjectItem(json, "rest_penetration_m")->valuedouble;
+    if (depth > 0.02) {
+        char note[160];
+        snprintf(note, sizeof note, "note: at the end %s is %.2f in into the ground",
+                 cJSON_GetObjectItem(json, "rest_penetration_part")->valuestring,
+                 depth / 0.0254);
+        assert_contains(run.out, note);
+    } else if (strstr(run.out, "into the ground")) {
+        fail_msg("a note on an overlap of %.4f m", depth);
+    }
+    cJSON_Delete(json);
     free_run(&run);
     char *text = read_whole_file(trajectory);
     char *end = strchr(text, '\n');

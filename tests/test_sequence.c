@@ -437,6 +437,38 @@ static void test_impulse_profiles_and_crush(void **state)
     }
 }
 
+/* The end state's deepest overlap is reported, the part's lowest support point below the plane
+ * (an independent computation), not hidden: the default rollover ends with the left wheels in
+ * the ground (docs/sequence.md, "Deep overlaps"), and the report says so. */
+static void test_rest_overlap_is_reported(void **state)
+{
+    (void)state;
+    rs_scenario *sc = default_scenario(NULL, 0);
+    rs_run run = {0};
+    simulate_ok(sc, &run);
+    const rs_outcome *o = &run.outcome;
+    double R[9], down[3] = {0, 0, -1}, direction[3], deepest = 0.0;
+    int part = -1;
+    rs_quat_to_matrix(o->rest.orientation, R);
+    rs_rotate_transpose(R, down, direction);
+    for (int i = 0; i < sc->vehicle.part_count; i++) {
+        double p[3], w[3];
+        rs_part_support(&sc->vehicle.parts[i], direction, p);
+        rs_rotate(R, p, w);
+        double depth = -(o->rest.position[2] + w[2]);
+        if (depth > deepest) {
+            deepest = depth;
+            part = i;
+        }
+    }
+    assert_int_equal(o->rest_penetration_part, part);
+    assert_close(o->rest_penetration, deepest, 1e-6);
+    print_message("at rest: %s %.3f m into the ground\n",
+                  part >= 0 ? sc->vehicle.parts[part].name : "none", deepest);
+    rs_run_free(&run);
+    free(sc);
+}
+
 /* The default J2114 rollover is a plausible dolly rollover: it trips, rolls at least two
  * quarter-turns, decelerates on average within the published 0.35-0.6 g of dolly rollovers
  * (shared/data/README.md), and its roll rate rises after the trip and decays to rest. */
@@ -477,6 +509,7 @@ int main(void)
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_drops_come_to_rest),
         cmocka_unit_test(test_impulse_profiles_and_crush),
+        cmocka_unit_test(test_rest_overlap_is_reported),
         cmocka_unit_test(test_default_rollover_is_plausible),
     };
     return cmocka_run_group_tests(tests, setup, NULL);

@@ -120,6 +120,10 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
     cJSON_AddNumberToObject(j, "energy_flight_drift_j", o->energy_flight_drift);
     cJSON_AddNumberToObject(j, "energy_contact_drift_j", o->energy_contact_drift);
     cJSON_AddNumberToObject(j, "max_penetration_m", o->max_penetration);
+    cJSON_AddNumberToObject(j, "rest_penetration_m", o->rest_penetration);
+    cJSON_AddStringToObject(j, "rest_penetration_part",
+                            o->rest_penetration_part >= 0
+                                ? sc->vehicle.parts[o->rest_penetration_part].name : "");
     cJSON_AddNumberToObject(j, "steps", o->steps);
     cJSON_AddItemToObject(j, "settings", settings_json(sc));
     char hash[17];
@@ -205,6 +209,12 @@ void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, rs
                                RS_DIM_ENERGY, u, 0),
             rs_format_quantity(b, sizeof b, o->energy_flight_drift, RS_DIM_ENERGY, u, 0),
             rs_format_quantity(c, sizeof c, o->energy_contact_drift, RS_DIM_ENERGY, u, 0));
+    /* More than the contact spring's static deflection (5 mm): say so rather than hide it. */
+    if (o->rest_penetration > 0.02)
+        fprintf(out, "  note: at the end %s is %.2f %s into the ground, the crush of an impact "
+                     "not recovered (docs/sequence.md, \"Deep overlaps\")\n",
+                sc->vehicle.parts[o->rest_penetration_part].name,
+                rs_to_output(o->rest_penetration, RS_DIM_LENGTH, u), len);
     char hash[17];
     rs_format_state_hash(o->state_hash, hash);
     fprintf(out, "  state hash %s\n", hash);
