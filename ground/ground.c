@@ -620,6 +620,31 @@ static bool solid_contact(posed_piece *pc, const posed_part *pp, rs_ground_conta
     return best > 0.0;
 }
 
+static bool posed_piece_contact(const rs_ground *ground, int index, const posed_part *pp,
+                                rs_ground_contact *contact)
+{
+    const rs_ground_piece *piece = &ground->pieces[index];
+    bool overlaps;
+    if (piece->shape == RS_GROUND_PLANE) {
+        overlaps = plane_contact(piece, pp, contact);
+    } else {
+        posed_piece pc;
+        pose_piece(&pc, piece);
+        overlaps = solid_contact(&pc, pp, contact);
+    }
+    contact->piece = index;
+    return overlaps;
+}
+
+bool rs_ground_piece_contact(const rs_ground *ground, int piece, const rs_part *part,
+                             const rs_part_pose *pose, rs_ground_contact *contact)
+{
+    posed_part pp;
+    pose_part(&pp, part, pose, ground);
+    memset(contact, 0, sizeof *contact);
+    return posed_piece_contact(ground, piece, &pp, contact);
+}
+
 bool rs_ground_part_contact(const rs_ground *ground, const rs_part *part,
                             const rs_part_pose *pose, rs_ground_contact *contact)
 {
@@ -629,18 +654,10 @@ bool rs_ground_part_contact(const rs_ground *ground, const rs_part *part,
     memset(contact, 0, sizeof *contact);
     contact->piece = -1;
     for (int i = 0; i < ground->piece_count; i++) {
-        const rs_ground_piece *piece = &ground->pieces[i];
         rs_ground_contact candidate;
-        bool overlaps;
-        if (piece->shape == RS_GROUND_PLANE) {
-            overlaps = plane_contact(piece, &pp, &candidate);
-        } else {
-            posed_piece pc;
-            pose_piece(&pc, piece);
-            overlaps = solid_contact(&pc, &pp, &candidate);
-        }
-        if (overlaps && (!found || candidate.depth > contact->depth)) {
-            candidate.piece = i;
+        memset(&candidate, 0, sizeof candidate);
+        if (posed_piece_contact(ground, i, &pp, &candidate) &&
+            (!found || candidate.depth > contact->depth)) {
             *contact = candidate;
             found = true;
         }

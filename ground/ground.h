@@ -83,6 +83,10 @@ double rs_ground_clearance(const rs_ground *ground, const rs_part *part, const r
 bool rs_ground_part_contact(const rs_ground *ground, const rs_part *part,
                             const rs_part_pose *pose, rs_ground_contact *contact);
 
+/* The same for one piece. */
+bool rs_ground_piece_contact(const rs_ground *ground, int piece, const rs_part *part,
+                             const rs_part_pose *pose, rs_ground_contact *contact);
+
 /* The part's outline points (rs_part_points) that lie inside piece `piece`, world frame, with
  * their depths below its surface along its normal. Returns how many (at most max). */
 int rs_ground_part_patch(const rs_ground *ground, int piece, const rs_part *part,

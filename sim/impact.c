@@ -162,9 +162,13 @@ rs_impact_status rs_capped_impulse_ratio(const rs_impact_def *def, double mu_ava
     double mu_crit;
     rs_impact_status status = rs_critical_impulse_ratio(def, &mu_crit);
     if (status != RS_IMPACT_OK) return status;
-    double slip = rs_contact_ground_velocity(def->before, def->pose);
+    /* Friction opposes the slip the impact leaves, so the ratio lies between 0 and the one that
+     * stops it: the sign of mu_crit. model.md writes -sign(slip), the slip before; the two agree
+     * whenever the ground speed dominates (every J2114 impact), but where the normal impulse
+     * itself makes the contact point slide (a tire square on a curb face: no slip before, 16
+     * m/s after), -sign(slip) drives that slide and the impact gains energy. */
     double magnitude = fmin(fabs(mu_crit), mu_available);
-    *mu = slip > 0.0 ? -magnitude : (slip < 0.0 ? magnitude : 0.0);
+    *mu = mu_crit < 0.0 ? -magnitude : (mu_crit > 0.0 ? magnitude : 0.0);
     return RS_IMPACT_OK;
 }
 

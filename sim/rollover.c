@@ -41,6 +41,8 @@ typedef struct impact_pulse {
 
 #define MAX_PULSES 16
 
+_Static_assert(RS_GROUND_MAX_PIECES <= 32, "a part's touched pieces fit an unsigned mask");
+
 typedef struct run_context {
     const rs_scenario *sc;
     const rs_sim_settings *set;
@@ -56,7 +58,8 @@ typedef struct run_context {
     int pulse_count;
     dJointFeedback feedback[MAX_CONTACTS];   /* the contact joints' forces in the last step */
     int feedback_count;
-    bool touching[RS_VEHICLE_MAX_PARTS];   /* in sustained contact at the last step */
+    unsigned touching[RS_VEHICLE_MAX_PARTS];   /* bit k: in sustained contact with piece k at the
+                                                * last step */
     double roll;                           /* accumulated roll, rad */
     double trip_position[3];
     double max_abs_roll;
@@ -720,7 +723,7 @@ static bool try_impact(run_context *c, int part, rs_body_state *s, const rs_grou
 typedef struct contact_point {
     double position[3], normal[3], depth;
     double friction, rolling[3];   /* rolling: a wheel's rolling direction, or zero */
-    int part;
+    int part, piece;
 } contact_point;
 
 /* A wheel's lowest point on each rim against a plane, analytically (sampled rims miss it). */
@@ -774,13 +777,14 @@ static int part_contact_points(const run_context *c, int part, const rs_part_pos
             contact_point *cp = &out[count++];
             memcpy(cp->position, points[i], sizeof cp->position);
             memcpy(cp->normal, piece->normal, sizeof cp->normal);
-            if (piece->shape != RS_GROUND_PLANE) {
+            if (piece->shape != RS_GROUND_PLANE) {   /* this piece's normal, not another's */
                 rs_ground_contact gc;
-                if (rs_ground_part_contact(ground, p, pose, &gc))
+                if (rs_ground_piece_contact(ground, k, p, pose, &gc))
                     memcpy(cp->normal, gc.normal, sizeof cp->normal);
             }
             cp->depth = depths[i];
             cp->part = part;
+            cp->piece = k;
             const rs_surface *s = rs_ground_surface_at(ground, k, cp->position);
             cp->friction = p->contact.sliding_friction * s->friction_scale;
             memset(cp->rolling, 0, sizeof cp->rolling);
@@ -897,11 +901,17 @@ static void impacts_in_contact(run_context *c, rs_body_state *s)
     pose_of(s, &pose);
     const double *clearance = clearances(c, s);
     const rs_vehicle *v = &c->sc->vehicle;
+    const rs_ground *ground = &c->sc->ground;
     for (int i = 0; i < v->part_count; i++) {
-        if (c->touching[i] || !part_active(c, i) || clearance[i] > 0.0) continue;
-        rs_ground_contact touch;
-        if (!rs_ground_part_contact(&c->sc->ground, &v->parts[i], &pose, &touch)) continue;
-        try_impact(c, i, s, &touch);   /* changes velocities only: the pose stands */
+        if (!part_active(c, i) || clearance[i] > 0.0) continue;
+        /* A piece the part was not touching: a tire sliding on the road meeting a curb face
+         * is an impact there, not more of its sustained contact with the road. */
+        for (int k = 0; k < ground->piece_count; k++) {
+            rs_ground_contact touch;
+            if (c->touching[i] & (1u << k)) continue;
+            if (!rs_ground_piece_contact(ground, k, &v->parts[i], &pose, &touch)) continue;
+            try_impact(c, i, s, &touch);   /* changes velocities only: the pose stands */
+        }
     }
 }
 
@@ -917,11 +927,11 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
     const rs_vehicle *v = &c->sc->vehicle;
     int count = 0;
     for (int i = 0; i < v->part_count; i++) {
-        c->touching[i] = false;
+        c->touching[i] = 0u;
         if (!part_active(c, i) || clearance[i] > 0.0) continue;
         int n = part_contact_points(c, i, &pose, points + count, MAX_CONTACTS - count);
+        for (int j = 0; j < n; j++) c->touching[i] |= 1u << points[count + j].piece;
         n = keep_deepest(points + count, n, MAX_POINTS_PER_PART);
-        c->touching[i] = n > 0;
         count += n;
     }
     /* Parts joining an impact in progress get the ground's normal reaction, so they do not sink,

@@ -183,6 +183,91 @@ static void test_capped_impulse_ratio(void **state)
     assert_close(mu, 0.3, 0.0);
 }
 
+/* The logged curb impact of configs/scenarios/curb-trip-sedan.yaml with sills (rocker_height
+ * 0.22 m): the tire square on the curb face (n horizontal, so no gravity impulse), hardly any slip
+ * before, but the normal impulse turns the car and would make the contact point slide. The
+ * ratio that stops that slide is positive; model.md's -sign(slip) takes the other sign, drives
+ * the slide to 16 m/s and gains 8 kJ. rollsim takes the sign of mu_crit: it loses energy. */
+static void test_capped_ratio_opposes_the_slip_the_impact_makes(void **state)
+{
+    (void)state;
+    rs_impact_def def = rs_default_impact_def();
+    def.body.mass = 1583.0;
+    def.body.roll_gyration = 0.6095;
+    def.before = (rs_roll_plane_velocity){0.0255, -9.8445, -0.430 * DEGREE};
+    def.pose = (rs_impact_pose){57.007 * DEGREE, 1.0323};
+    def.contact.restitution = 0.48;
+    def.contact.duration = 0.225;
+    def.contact.gravity = 0.0;
+    double mu_crit;
+    assert_int_equal(rs_critical_impulse_ratio(&def, &mu_crit), RS_IMPACT_OK);
+    assert_true(rs_contact_ground_velocity(def.before, def.pose) > 0.0);   /* slip before: + */
+    assert_true(mu_crit > 0.0);                                              /* but stopping: + */
+    assert_int_equal(rs_capped_impulse_ratio(&def, 0.45, &def.contact.impulse_ratio),
+                     RS_IMPACT_OK);
+    assert_close(def.contact.impulse_ratio, fmin(mu_crit, 0.45), 1e-15);
+    rs_impact_result kept = solve_ok(&def);
+    assert_true(kept.energy_loss > 0.0);
+    assert_true(fabs(kept.contact_ground_after) <= 1e-9 ||
+                kept.contact_ground_after * kept.critical_impulse_ratio >= 0.0);
+    def.contact.impulse_ratio = -fmin(mu_crit, 0.45);   /* -sign(slip) */
+    rs_impact_result pumped = solve_ok(&def);
+    assert_true(pumped.energy_loss < -1000.0);
+    assert_true(fabs(pumped.contact_ground_after) > 10.0);
+}
+
+/* Coulomb friction can stop a slide, never drive one: with the capped ratio the contact point's
+ * slip after the impact lies between zero and what it would be without friction (same sign, no
+ * larger), over a grid of poses, velocities, restitutions, durations and available frictions,
+ * with and without the gravity impulse. model.md's -sign(slip) rule breaks this wherever the
+ * slip before and the slip the impact makes differ in sign (81 of the 1804 cases here). Energy is
+ * no test: Newton's restitution, which the paper's model uses, can gain energy with friction
+ * (Kane's paradox), and here does in a quarter of the cases even without friction. */
+static void test_capped_ratio_never_drives_the_slip(void **state)
+{
+    (void)state;
+    int solved = 0, old_rule_drives = 0;
+    for (int a = 0; a < 36; a++)
+        for (int b = 0; b < 5; b++)
+            for (int k = 0; k < 6; k++)
+                for (int g = 0; g < 2; g++) {
+                    rs_impact_def def = rs_default_impact_def();
+                    def.body.mass = 2000.0;
+                    def.body.roll_gyration = 0.5 + 0.05 * b;
+                    def.pose = (rs_impact_pose){(-175.0 + 10.0 * a) * DEGREE, 0.6 + 0.15 * b};
+                    def.before = (rs_roll_plane_velocity){
+                        -12.0 + 4.8 * k, -0.5 - 1.5 * (k % 3),
+                        (-4.0 + 1.6 * k) * (b % 2 ? 1.0 : -1.0)};
+                    def.contact.restitution = 0.25 * (a % 5);
+                    def.contact.duration = 0.05 * (1 + k % 4);
+                    def.contact.gravity = g ? RS_STANDARD_GRAVITY : 0.0;
+                    double available = 0.2 * (b + 1), mu, mu_crit;
+                    if (rs_capped_impulse_ratio(&def, available, &mu) != RS_IMPACT_OK) continue;
+                    assert_int_equal(rs_critical_impulse_ratio(&def, &mu_crit), RS_IMPACT_OK);
+                    rs_impact_result free_slip, capped, old;
+                    def.contact.impulse_ratio = 0.0;
+                    if (rs_impact_solve(&def, &free_slip) != RS_IMPACT_OK) continue;
+                    def.contact.impulse_ratio = mu;
+                    if (rs_impact_solve(&def, &capped) != RS_IMPACT_OK) continue;
+                    solved++;
+                    double without = free_slip.contact_ground_after;
+                    double with = capped.contact_ground_after;
+                    if (with * without < -1e-9 || fabs(with) > fabs(without) + 1e-9)
+                        fail_msg("phi %.0f deg r %.2f: slip %.3f m/s with mu %.3f, %.3f without "
+                                 "(mu_crit %.3f)", def.pose.impact_angle / DEGREE,
+                                 def.pose.impact_radius, with, mu, without, mu_crit);
+                    double slip = rs_contact_ground_velocity(def.before, def.pose);
+                    double magnitude = fmin(fabs(mu_crit), available);
+                    def.contact.impulse_ratio = slip > 0.0 ? -magnitude : magnitude;
+                    if (rs_impact_solve(&def, &old) == RS_IMPACT_OK &&
+                        (old.contact_ground_after * without < -1e-9 ||
+                         fabs(old.contact_ground_after) > fabs(without) + 1e-9))
+                        old_rule_drives++;
+                }
+    assert_true(solved > 1000);
+    assert_true(old_rule_drives > 0);   /* the cases the rule is for */
+}
+
 /* A passenger's-side-leading impact is the mirror image: v_y, w, mu and the pose's ground
  * coordinate (phi -> 180 deg - phi) change sign; vertical quantities and energy do not. */
 static void test_mirrored_impact(void **state)
@@ -342,6 +427,8 @@ int main(void)
         cmocka_unit_test(test_inelastic_impact_loses_energy),
         cmocka_unit_test(test_critical_impulse_ratio_stops_slip),
         cmocka_unit_test(test_capped_impulse_ratio),
+        cmocka_unit_test(test_capped_ratio_opposes_the_slip_the_impact_makes),
+        cmocka_unit_test(test_capped_ratio_never_drives_the_slip),
         cmocka_unit_test(test_mirrored_impact),
         cmocka_unit_test(test_relocate_contact_moves_along_ground),
         cmocka_unit_test(test_invalid_physics_is_an_error),

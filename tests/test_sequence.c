@@ -469,6 +469,37 @@ static void test_rest_overlap_is_reported(void **state)
     free(sc);
 }
 
+/* configs/scenarios/curb-trip-sedan.yaml: the sedan sliding sideways meets the curb with its
+ * tires, an impact on the curb's face (a part in sustained contact with the road meeting another
+ * piece), and trips into a roll; without its sills the body's side meets the curb first. */
+static void test_curb_trip(void **state)
+{
+    (void)state;
+    static const char *const sets[2] = {NULL, "vehicle.template.rocker_height=0"};
+    for (int k = 0; k < 2; k++) {
+        char err[512];
+        rs_scenario *sc = load_scenario(ROLLSIM_CONFIGS "/scenarios/curb-trip-sedan.yaml",
+                                        sets[k] ? &sets[k] : NULL, sets[k] ? 1 : 0, err,
+                                        sizeof err);
+        if (!sc) fail_msg("%s", err);
+        rs_run run = {0};
+        simulate_ok(sc, &run);
+        assert_true(run.impact_count >= 1);
+        const rs_impact_record *first = &run.impacts[0];
+        const rs_part *part = &sc->vehicle.parts[first->part];
+        print_message("%s: first impact %s on %s, normal z %.2f; %d quarter-turns\n",
+                      sets[k] ? sets[k] : "as written", part->name,
+                      sc->ground.pieces[first->piece].name, first->normal[2],
+                      run.outcome.quarter_turns);
+        assert_string_equal(sc->ground.pieces[first->piece].name, "curb");
+        assert_true(fabs(first->normal[2]) < 0.1);   /* its face */
+        assert_int_equal(part->kind, k == 0 ? RS_PART_WHEEL : RS_PART_BODY);
+        if (k == 0) assert_true(run.outcome.quarter_turns >= 2);
+        rs_run_free(&run);
+        free(sc);
+    }
+}
+
 /* The default J2114 rollover is a plausible dolly rollover: it trips, rolls at least two
  * quarter-turns, decelerates on average within the published 0.35-0.6 g of dolly rollovers
  * (shared/data/README.md), and its roll rate rises after the trip and decays to rest. */
@@ -510,6 +541,7 @@ int main(void)
         cmocka_unit_test(test_drops_come_to_rest),
         cmocka_unit_test(test_impulse_profiles_and_crush),
         cmocka_unit_test(test_rest_overlap_is_reported),
+        cmocka_unit_test(test_curb_trip),
         cmocka_unit_test(test_default_rollover_is_plausible),
     };
     return cmocka_run_group_tests(tests, setup, NULL);

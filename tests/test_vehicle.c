@@ -507,6 +507,45 @@ static void test_template_sedan(void **state)
     assert_true(extent(find_part(&v, "greenhouse"), 0, -1.0) > vehicle_extent(&v, 0, -1.0) + 0.3);
 }
 
+/* Sills (rocker_height): the body becomes a hull whose sides come in below rocker_height to the
+ * tires' outer faces at ground_clearance, full width above, and nothing else moves; a
+ * rocker_height outside (ground_clearance, beltline_height) is refused by name. */
+static void test_template_sills(void **state)
+{
+    (void)state;
+    rs_vehicle_dimensions d = sedan_dims();
+    rs_vehicle box, sills;
+    build_ok(&d, &box);
+    d.rocker_height = 0.20;
+    build_ok(&d, &sills);
+    check_template(&d, &sills);
+    const rs_part *body = find_part(&sills, "body");
+    assert_int_equal(find_part(&box, "body")->shape, RS_SHAPE_BOX);
+    assert_int_equal(body->shape, RS_SHAPE_HULL);
+    double ground = -d.cg_height, half_sill = 0.5 * (d.track + d.tire_width);
+    /* The body's half width at a height: its support along +y within a thin slice. */
+    double widest_low = 0.0, widest_high = 0.0;
+    for (int i = 0; i < body->vertex_count; i++) {
+        const double *p = body->vertices[i];
+        if (fabs(p[2] - (ground + d.ground_clearance)) < 1e-12) widest_low = fmax(widest_low, p[1]);
+        if (fabs(p[2] - (ground + d.rocker_height)) < 1e-12) widest_high = fmax(widest_high, p[1]);
+    }
+    assert_close(widest_low, half_sill, 1e-12);
+    assert_close(widest_high, 0.5 * d.overall_width, 1e-12);
+    assert_close(extent(body, 2, 1.0), extent(find_part(&box, "body"), 2, 1.0), 1e-12);
+    for (int i = 0; i < box.part_count; i++)
+        if (strcmp(box.parts[i].name, "body") != 0)
+            assert_memory_equal(&box.parts[i], find_part(&sills, box.parts[i].name),
+                                sizeof(rs_part));
+    char err[256];
+    const double bad[2] = {0.10, 0.90};   /* below the clearance, above the beltline */
+    for (int k = 0; k < 2; k++) {
+        d.rocker_height = bad[k];
+        assert_int_equal(rs_vehicle_build_template(&d, &sills, err, sizeof err), -1);
+        assert_non_null(strstr(err, "rocker_height"));
+    }
+}
+
 static void test_template_track_moves_wheels(void **state)
 {
     (void)state;
@@ -1342,6 +1381,7 @@ int main(void)
         cmocka_unit_test(test_bound_radius),
         cmocka_unit_test(test_template_suv),
         cmocka_unit_test(test_template_sedan),
+        cmocka_unit_test(test_template_sills),
         cmocka_unit_test(test_template_track_moves_wheels),
         cmocka_unit_test(test_template_every_dimension_matters),
         cmocka_unit_test(test_template_sweeps_stay_valid),

@@ -6,7 +6,10 @@
  *   wheel_fl, wheel_fr, wheel_rl, wheel_rr  cylinders on the ground, centred at y = +-track/2
  *               (a track + tire_width beyond overall_width is allowed: the tires then stand out
  *               of the body's sides, so a sweep of the track needs no change of width)
- *   body        box, ground_clearance to beltline_height, overall length and width
+ *   body        box, ground_clearance to beltline_height, overall length and width; with a
+ *               rocker_height above ground_clearance a hull whose sides come in below it, in a
+ *               straight chamfer, to the tires' outer faces (track + tire_width) at
+ *               ground_clearance: the sills, which a curb meets after the tires
  *   hood        box on the body from the front to the windshield base, beltline to hood_height;
  *               only when hood_height > beltline_height (else the body's top is the hood)
  *   trunk       box on the body from the base of the back glass to the rear, beltline to the deck
@@ -76,6 +79,7 @@ static const dimension_field k_dimension_fields[] = {
     DIM_FIELD(cg_height, false),
     DIM_FIELD(cg_behind_front_axle, false),
     DIM_FIELD(hood_height, false),
+    DIM_FIELD(rocker_height, true),
 };
 
 static double field_value(const rs_vehicle_dimensions *dims, const dimension_field *field)
@@ -127,6 +131,12 @@ static int plan(const rs_vehicle_dimensions *d, layout *l, char *err, size_t err
         return fail(err, errlen, bad, "ground_clearance",
                     "ground_clearance %.4g m is not below beltline_height %.4g m",
                     d->ground_clearance, d->beltline_height);
+    if (d->rocker_height > 0.0 &&
+        (d->rocker_height <= d->ground_clearance || d->rocker_height >= d->beltline_height))
+        return fail(err, errlen, bad, "rocker_height",
+                    "rocker_height %.4g m is not between ground_clearance %.4g m and "
+                    "beltline_height %.4g m (or 0: none)", d->rocker_height, d->ground_clearance,
+                    d->beltline_height);
     if (d->beltline_height >= d->overall_height)
         return fail(err, errlen, bad, "beltline_height",
                     "beltline_height %.4g m is %s overall_height %.4g m", d->beltline_height,
@@ -265,6 +275,26 @@ static void add_vertex_pair(rs_part *hull, double x, double y, double z)
         add_vertex(hull, x, -y, z);
 }
 
+/* The lower body: a box, or with sills (rocker_height) a hull whose sides come in below
+ * rocker_height to the tires' outer faces at ground_clearance. */
+static void add_body(rs_vehicle *v, const rs_vehicle_dimensions *d, const layout *l)
+{
+    double half_width = 0.5 * d->overall_width, z_floor = d->ground_clearance + l->ground;
+    double half_sill = fmin(half_width, 0.5 * (d->track + d->tire_width));
+    if (!(d->rocker_height > d->ground_clearance) || half_width - half_sill < GEOMETRY_EPS) {
+        add_box(v, "body", RS_PART_BODY, (const double[3]){l->x_rear, -half_width, z_floor},
+                (const double[3]){l->x_front, half_width, l->z_belt});
+        return;
+    }
+    rs_part *hull = add_part(v, "body", RS_PART_BODY, RS_SHAPE_HULL);
+    const double x[2] = {l->x_rear, l->x_front};
+    for (int i = 0; i < 2; i++) {
+        add_vertex_pair(hull, x[i], half_sill, z_floor);
+        add_vertex_pair(hull, x[i], half_width, d->rocker_height + l->ground);
+        add_vertex_pair(hull, x[i], half_width, l->z_belt);
+    }
+}
+
 static void add_greenhouse(rs_vehicle *v, const rs_vehicle_dimensions *d, const layout *l)
 {
     rs_part *hull = add_part(v, "greenhouse", RS_PART_GREENHOUSE, RS_SHAPE_HULL);
@@ -347,9 +377,7 @@ int rs_vehicle_template_build(const rs_vehicle_dimensions *dims, rs_vehicle *veh
         wheel->half_width = 0.5 * d->tire_width;
     }
     double half_width = 0.5 * d->overall_width;
-    add_box(v, "body", RS_PART_BODY,
-            (const double[3]){l.x_rear, -half_width, d->ground_clearance + l.ground},
-            (const double[3]){l.x_front, half_width, l.z_belt});
+    add_body(v, d, &l);
     if (l.hood)
         add_box(v, "hood", RS_PART_HOOD,
                 (const double[3]){l.x_windshield_base, -half_width, l.z_belt},

@@ -72,6 +72,8 @@ typedef struct rs_vehicle_dimensions {
     double cg_height;                  /* CG above the ground, at rest on its wheels */
     double cg_behind_front_axle;       /* CG behind the front axle */
     double hood_height;                /* top of the hood from the ground (<= beltline ok) */
+    double rocker_height;              /* the body's sides come in below it to the tires' outer
+                                        * faces (the sills); 0: straight down (optional) */
 } rs_vehicle_dimensions;
 
 typedef struct rs_vehicle {

@@ -199,6 +199,8 @@ static void read_template(rs_config_reader *reader, const rs_config_node *node,
                            : rs_config_positive(reader, tmpl, key->name, RS_DIM_LENGTH, 0.0, true);
         memcpy((char *)&dims + key->offset, &value, sizeof value);
     }
+    dims.rocker_height = rs_config_quantity_in(reader, tmpl, "rocker_height", RS_DIM_LENGTH, 0.0,
+                                               false, 0.0, INFINITY);
     dims.cg_height = rs_config_positive(reader, node, "cg_height", RS_DIM_LENGTH, 0.0, true);
     dims.cg_behind_front_axle =
         rs_config_positive(reader, node, "cg_behind_front_axle", RS_DIM_LENGTH, 0.0, true);

@@ -2,11 +2,10 @@
 # (type: initial, an explicit state of a real-world trip). Run:
 #   rollsim run configs/scenarios/curb-trip-sedan.yaml
 # The state is an example for the tool, not a reconstruction of a crash.
-# What it gives, and why: at 25 mph the sedan does not roll (it hooks, rolls about 100 deg/s and
-# falls back). The template's lower body is a box as wide as the car down to its 0.14 m ground
-# clearance, below the 6 in curb, so the body's side, not the tire, strikes the curb face. With
-# --set vehicle.template.ground_clearance=0.16m (the tire first) it rolls 2 quarter-turns; at
-# 30 mph (--set "initial.velocity.1=30 mph") it rolls 2 either way, at 35 mph 4.
+# What it gives: the driver's side tires strike the curb face at 22 mph, the car trips and
+# rolls 2 quarter-turns onto its roof. Without the sedan's sills (--set
+# vehicle.template.rocker_height=0) its lower body, a box as wide as the car down to its
+# 0.14 m ground clearance, strikes the curb before the tires and it does not roll at 25 mph.
 
 name: Curb trip, mid-size sedan sliding sideways at 25 mph into a 6 in curb
 type: initial

@@ -34,7 +34,10 @@ template:
   overall_length: 200.9 in       # spec: about 200.9 in
   overall_width: 72.5 in         # spec: about 72.5 in
   overall_height: 55.2 in        # spec: about 55.2 in
-  ground_clearance: 0.14 m       # estimate: about 5.5 in, typical of a midsize sedan
+  ground_clearance: 0.14 m       # estimate: about 5.5 in, typical of a midsize sedan (under the floor)
+  rocker_height: 0.20 m          # estimate: the sills' lower edge, above the lowest point; below it the
+                                 # body's sides come in to the tires' outer faces, so a 6 in curb
+                                 # meets the tires first (0: a box down to ground_clearance)
   beltline_height: 0.93 m        # estimate: bottom of the side glass
   roof_width: 1.30 m             # estimate: roof panel across the rails
   roof_length: 1.55 m            # estimate: windshield header to the top of the back glass
