@@ -107,36 +107,6 @@ static int read_cells(const char *path, rs_csv_cells *t, char *err, size_t errle
     return rs_error(err, errlen, "%s: expected a header line and rows of data", path);
 }
 
-/* The unit words that end column names, and the symbols they stand for. */
-static const struct { const char *suffix, *symbol; } column_units[] = {
-    {"s", "s"}, {"ms", "ms"}, {"m", "m"}, {"cm", "cm"}, {"mm", "mm"}, {"in", "in"},
-    {"ft", "ft"}, {"deg", "deg"}, {"rad", "rad"}, {"mps", "m/s"}, {"mph", "mph"},
-    {"kmh", "km/h"}, {"fps", "ft/s"}, {"degps", "deg/s"}, {"radps", "rad/s"}, {"J", "J"},
-    {"ftlb", "ft-lb"}, {"kg", "kg"}, {"lb", "lb"},
-};
-
-/* The SI scale of a unit word of dimension dim; -1 if it is none. */
-static int suffix_scale(const char *suffix, rs_dimension dim, double *scale)
-{
-    for (size_t u = 0; u < sizeof column_units / sizeof column_units[0]; u++)
-        if (strcmp(suffix, column_units[u].suffix) == 0)
-            return rs_unit_scale(column_units[u].symbol, dim, scale);
-    return -1;
-}
-
-/* The column "base_UNIT" with a unit of dimension dim; -1 if there is none. */
-static int find_unit_column(const rs_csv_cells *t, const char *base, rs_dimension dim,
-                            double *scale)
-{
-    size_t length = strlen(base);
-    for (int c = 0; c < t->widths[0]; c++) {
-        const char *name = t->cells[0][c];
-        if (name && strncmp(name, base, length) == 0 && name[length] == '_' &&
-            suffix_scale(name + length + 1, dim, scale) == 0)
-            return c;
-    }
-    return -1;
-}
 
 /* A finite number, or -1. */
 static int parse_number(const char *text, double *value)
@@ -188,7 +158,7 @@ static int locate_named(const rs_csv_cells *t, const char *path, const char *nam
     *column = rs_csv_column(t, name);
     if (*column < 0) return -1;
     const char *underscore = strrchr(name, '_');
-    if (underscore && suffix_scale(underscore + 1, dim, scale) == 0) return 0;
+    if (underscore && rs_csv_unit_scale(underscore + 1, dim, scale) == 0) return 0;
     if (spec->has_input_units) {
         *scale = input_scale(spec, dim);
         return 0;
@@ -212,8 +182,8 @@ static int locate_pose_column(const rs_csv_cells *t, const char *path, int q,
         return rs_error(err, errlen, "%s: line 1: no column '%s' (from --columns)", path,
                         spec->names[q]);
     }
-    if ((*column = find_unit_column(t, pose_names[q], dim, scale)) >= 0) return 0;
-    if (q == POSE_TIME && (*column = find_unit_column(t, "time", dim, scale)) >= 0) return 0;
+    if ((*column = rs_csv_unit_column(t, pose_names[q], dim, scale)) >= 0) return 0;
+    if (q == POSE_TIME && (*column = rs_csv_unit_column(t, "time", dim, scale)) >= 0) return 0;
     if (locate_named(t, path, pose_names[q], dim, spec, column, scale, err, errlen) == 0)
         return 0;
     if (*column >= 0) return -1;
@@ -473,7 +443,7 @@ static double sim_cell(const rs_csv_cells *t, const char *path, int row, const c
 {
     double scale, value = NAN;
     if (*failed) return NAN;
-    int c = find_unit_column(t, base, dim, &scale);
+    int c = rs_csv_unit_column(t, base, dim, &scale);
     if (c < 0) {
         *failed = rs_error(err, errlen, "%s: line 1: no column '%s_UNIT' with a %s unit", path,
                            base, rs_dimension_name(dim));
@@ -506,7 +476,7 @@ static int read_simulated_impacts(const char *dir, simulated_impacts *sim, char 
         /* What the vehicle did over dt (net_*, the impact and any sustained contact during
          * it), which is what a measurement sees; the model's own dV's in files without it. */
         double scale;
-        const char *prefix = find_unit_column(&t, "net_dvy", RS_DIM_SPEED, &scale) >= 0 ? "net_"
+        const char *prefix = rs_csv_unit_column(&t, "net_dvy", RS_DIM_SPEED, &scale) >= 0 ? "net_"
                                                                                         : "";
         char name[16];
         snprintf(name, sizeof name, "%sdvy", prefix);

@@ -110,3 +110,41 @@ int rs_csv_column(const rs_csv_cells *cells, const char *name)
         if (cells->cells[0][c] && strcmp(cells->cells[0][c], name) == 0) return c;
     return -1;
 }
+
+/* The unit word that ends a column name, and the symbol it stands for. */
+static const struct { const char *word, *symbol; } k_column_units[] = {
+    {"mph", "mph"}, {"mps", "m/s"}, {"kmh", "km/h"}, {"fps", "ft/s"},
+    {"degps", "deg/s"}, {"radps", "rad/s"}, {"deg", "deg"}, {"rad", "rad"},
+    {"in", "in"}, {"ft", "ft"}, {"m", "m"}, {"cm", "cm"}, {"mm", "mm"},
+    {"lb", "lb"}, {"kg", "kg"}, {"N", "N"}, {"s", "s"}, {"ms", "ms"},
+    {"ftlb", "ft-lb"}, {"J", "J"},
+};
+
+int rs_csv_unit_scale(const char *word, rs_dimension dim, double *scale)
+{
+    for (size_t u = 0; u < sizeof k_column_units / sizeof k_column_units[0]; u++)
+        if (strcmp(word, k_column_units[u].word) == 0)
+            return rs_unit_scale(k_column_units[u].symbol, dim, scale);
+    return -1;
+}
+
+int rs_csv_unit_column(const rs_csv_cells *cells, const char *base, rs_dimension dim,
+                       double *scale)
+{
+    if (cells->rows < 1) return -1;
+    size_t length = strlen(base);
+    for (int c = 0; c < cells->widths[0]; c++) {
+        const char *name = cells->cells[0][c];
+        if (!name || strncmp(name, base, length) != 0) continue;
+        if (dim == RS_DIM_NONE) {
+            if (name[length] == '\0') {
+                *scale = 1.0;
+                return c;
+            }
+            continue;
+        }
+        if (name[length] == '_' && rs_csv_unit_scale(name + length + 1, dim, scale) == 0)
+            return c;
+    }
+    return -1;
+}

@@ -5,6 +5,8 @@
 
 #include <stddef.h>
 
+#include "sim/units.h"
+
 typedef struct rs_csv_cells {
     char ***cells;             /* cells[row][column]; row 0 the header; an empty cell NULL */
     int *widths;               /* columns in each row */
@@ -22,5 +24,13 @@ void rs_csv_free(rs_csv_cells *cells);
 const char *rs_csv_text(const rs_csv_cells *cells, int row, int column);
 /* The column whose header (row 0) is exactly name, or -1. */
 int rs_csv_column(const rs_csv_cells *cells, const char *name);
+
+/* The SI scale of a column name's unit word (mph, mps, kmh, fps, degps, radps, deg, rad, in, ft,
+ * m, cm, mm, lb, kg, N, s, ms, ftlb, J) when it is of dimension dim: 0, or -1. */
+int rs_csv_unit_scale(const char *word, rs_dimension dim, double *scale);
+/* The column "base_UNIT" whose unit word is of dimension dim, its SI scale in *scale; for
+ * RS_DIM_NONE the column called exactly base (scale 1). -1 if there is none. */
+int rs_csv_unit_column(const rs_csv_cells *cells, const char *base, rs_dimension dim,
+                       double *scale);
 
 #endif

@@ -8,36 +8,6 @@
 #include "sim/units.h"
 #include "tools/csv_cells.h"
 
-/* The unit word that ends a column name, and the symbol it stands for. */
-static const struct { const char *suffix, *symbol; } column_units[] = {
-    {"mph", "mph"}, {"mps", "m/s"}, {"kmh", "km/h"}, {"fps", "ft/s"},
-    {"degps", "deg/s"}, {"radps", "rad/s"}, {"deg", "deg"}, {"rad", "rad"},
-    {"in", "in"}, {"ft", "ft"}, {"m", "m"}, {"cm", "cm"}, {"mm", "mm"},
-    {"lb", "lb"}, {"kg", "kg"}, {"N", "N"}, {"s", "s"}, {"ms", "ms"},
-    {"ftlb", "ft-lb"}, {"J", "J"},
-};
-
-/* Finds the column "base_UNIT" whose unit is of dimension dim; its SI scale into *scale. */
-static int find_column(const rs_csv_cells *t, const char *base, rs_dimension dim, double *scale)
-{
-    size_t base_length = strlen(base);
-    for (int c = 0; c < t->widths[0]; c++) {
-        const char *name = t->cells[0][c];
-        if (!name || strncmp(name, base, base_length) != 0) continue;
-        if (dim == RS_DIM_NONE) {
-            if (name[base_length] == '\0') { *scale = 1.0; return c; }
-            continue;
-        }
-        if (name[base_length] != '_') continue;
-        const char *suffix = name + base_length + 1;
-        for (size_t u = 0; u < sizeof column_units / sizeof column_units[0]; u++)
-            if (strcmp(suffix, column_units[u].suffix) == 0 &&
-                rs_unit_scale(column_units[u].symbol, dim, scale) == 0)
-                return c;
-    }
-    return -1;
-}
-
 typedef struct row_reader {
     const char *path;
     const rs_csv_cells *t;
@@ -53,7 +23,7 @@ static double cell(row_reader *rd, const char *base, rs_dimension dim, bool requ
 {
     if (rd->failed) return NAN;
     double scale;
-    int c = find_column(rd->t, base, dim, &scale);
+    int c = rs_csv_unit_column(rd->t, base, dim, &scale);
     if (c < 0) {
         if (required) {
             snprintf(rd->err, rd->errlen, "%s: line 1: no column '%s_UNIT' with a %s unit "
@@ -78,7 +48,7 @@ static double cell(row_reader *rd, const char *base, rs_dimension dim, bool requ
 static void text_cell(row_reader *rd, const char *base, char *out, size_t size, const char *fallback)
 {
     double unused;
-    int c = find_column(rd->t, base, RS_DIM_NONE, &unused);
+    int c = rs_csv_unit_column(rd->t, base, RS_DIM_NONE, &unused);
     const char *text = rs_csv_text(rd->t, rd->row, c);
     snprintf(out, size, "%s", text ? text : fallback);
 }
@@ -96,7 +66,7 @@ static rs_roll_plane_velocity velocity_cells(row_reader *rd, const char *vy, con
 static double body_mass(row_reader *rd)
 {
     double scale;
-    if (find_column(rd->t, "mass", RS_DIM_MASS, &scale) >= 0)
+    if (rs_csv_unit_column(rd->t, "mass", RS_DIM_MASS, &scale) >= 0)
         return cell(rd, "mass", RS_DIM_MASS, true);
     return cell(rd, "weight", RS_DIM_FORCE, true) / RS_STANDARD_GRAVITY;
 }
