@@ -756,6 +756,88 @@ static void test_calibrate_missing_targets_file_is_named(void **state)
     free_run(&run);
 }
 
+/* calibrate reads measured impacts from a CSV. The paper's table
+ * (tests/data/impacts-2008-01-0178.csv: 3 impacts, 6 measurements each, in mph and deg/s) gives 18
+ * targets at the measured values. And what 'rollsim analyze --csv' makes of a simulated
+ * rollover is reproduced, at the simulation's own parameters, within its uncertainties: the
+ * simulation referred to when and over what span analyze measured (v_z,i one step and more
+ * before the window, dVz over the window and two steps). */
+static const cJSON *residual_named(const cJSON *json, const char *name)
+{
+    const cJSON *r = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItem(json, "residuals"), name);
+    if (!cJSON_IsNumber(r)) fail_msg("no residual '%s'", name);
+    return r;
+}
+
+static void test_calibrate_reads_impact_csvs(void **state)
+{
+    temp_dir *dir = *state;
+    cli_run run = run_cli((const char *const[]){
+        "calibrate", DEFAULT_SCENARIO, "--targets", ROLLSIM_TEST_DATA "/impacts-2008-01-0178.csv",
+        "--free", "vehicle.contact.roof.friction=0.1:0.3", "--starts", "4", "--refine", "1",
+        "--json", "--quiet", NULL});
+    assert_succeeded(&run);
+    cJSON *json = cJSON_Parse(run.out);
+    assert_non_null(json);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(json, "residuals")), 18);
+    residual_named(json, "impact 3 dw");
+    cJSON_Delete(json);
+    free_run(&run);
+    /* The measured values as read: impact 1's v_y,i 29.5 mph and dw -163 deg/s, in SI. */
+    run = run_cli((const char *const[]){
+        "calibrate", DEFAULT_SCENARIO, "--targets", ROLLSIM_TEST_DATA "/impacts-2008-01-0178.csv",
+        "--free", "vehicle.contact.roof.friction=0.1:0.3", "--starts", "4", "--refine", "1",
+        "--quiet", NULL});
+    assert_succeeded(&run);
+    char expected[2][64];
+    snprintf(expected[0], sizeof expected[0], " %.6g ", 29.5 * 0.44704);
+    snprintf(expected[1], sizeof expected[1], " %.6g ", -163.0 * M_PI / 180.0);
+    const char *vy_line = strstr(run.out, "impact 1 vy"), *dw_line = strstr(run.out, "impact 1 dw");
+    assert_non_null(vy_line);
+    assert_non_null(dw_line);
+    assert_true(strstr(vy_line, expected[0]) && strstr(vy_line, expected[0]) < strchr(vy_line, '\n'));
+    assert_true(strstr(dw_line, expected[1]) && strstr(dw_line, expected[1]) < strchr(dw_line, '\n'));
+    free_run(&run);
+
+    /* A simulated rollover, analysed, calibrated against at its own parameters. */
+    const char *measured = temp_output(dir, "trajectory.csv");
+    temp_output(dir, "impacts.csv");
+    temp_output(dir, "summary.json");
+    run = run_cli((const char *const[]){"run", DEFAULT_SCENARIO, "--out", dir->path, NULL});
+    assert_succeeded(&run);
+    free_run(&run);
+    run = run_cli((const char *const[]){"analyze", measured, "--vehicle", FORD_SUV,
+                                        "--position-uncertainty", "1cm", "--angle-uncertainty",
+                                        "1deg", "--csv", NULL});
+    assert_succeeded(&run);
+    const char *csv = write_temp_file(dir, "measured.csv", run.out);
+    free_run(&run);
+    run = run_cli((const char *const[]){
+        "calibrate", DEFAULT_SCENARIO, "--targets", csv,
+        "--free", "vehicle.contact.roof.friction=0.1999:0.2001", "--starts", "4", "--refine",
+        "1", "--json", "--quiet", NULL});
+    assert_succeeded(&run);
+    json = cJSON_Parse(run.out);
+    assert_non_null(json);
+    assert_true(cJSON_GetArraySize(cJSON_GetObjectItem(json, "residuals")) >= 18);
+    const cJSON *r;
+    cJSON_ArrayForEach(r, cJSON_GetObjectItem(json, "residuals"))
+        if (!(cJSON_IsNumber(r) && fabs(r->valuedouble) <= 1.0))
+            fail_msg("%s: residual %g", r->string, cJSON_IsNumber(r) ? r->valuedouble : NAN);
+    /* Not referred, dVz would miss by g (span - dt): 0.64 m/s, 2.6 uncertainties. */
+    assert_true(fabs(residual_named(json, "impact 1 dvz")->valuedouble) < 0.5);
+    cJSON_Delete(json);
+    free_run(&run);
+
+    /* A value without its uncertainty column is refused by name. */
+    const char *bad = write_temp_file(dir, "bad.csv", "impact,vy_i_mph\n1,29.5\n");
+    run = run_cli((const char *const[]){"calibrate", DEFAULT_SCENARIO, "--targets", bad,
+                                        "--free", "vehicle.contact.roof.friction=0.1:0.3",
+                                        "--quiet", NULL});
+    assert_refused(&run, (const char *const[]){"bad.csv", "vy_i_mph", "vy_i_unc", NULL});
+    free_run(&run);
+}
+
 static void test_calibrate_unknown_target_key_is_named(void **state)
 {
     temp_dir *dir = *state;
@@ -829,6 +911,7 @@ int main(void)
         WITH_DIR(test_calibrate_reversed_free_range_is_refused),
         WITH_DIR(test_calibrate_missing_targets_file_is_named),
         WITH_DIR(test_calibrate_unknown_target_key_is_named),
+        WITH_DIR(test_calibrate_reads_impact_csvs),
         WITH_DIR(test_sweep_failed_run_is_a_row_and_the_others_run),
     };
 #undef WITH_DIR

@@ -7,7 +7,9 @@
 
 #include "sim/batch.h"
 #include "sim/config.h"
+#include "sim/error.h"
 #include "tools/cli.h"
+#include "tools/csv_cells.h"
 #include "tools/progress.h"
 #include "tools/run_output.h"
 #include "tools/vary.h"
@@ -20,7 +22,7 @@
 #define MISSING_IMPACT_CHI2 25.0
 
 static const rs_option_spec calibrate_options[] = {
-    {"targets", RS_OPTION_TEXT, RS_DIM_NONE, "the measurements, a YAML file (see help)"},
+    {"targets", RS_OPTION_TEXT, RS_DIM_NONE, "the measurements: a YAML file, or a CSV of impacts (see help)"},
     {"free", RS_OPTION_LIST, RS_DIM_NONE, "a path free within a range: KEY=LO:HI (0.1:0.3); repeatable"},
     {"set", RS_OPTION_LIST, RS_DIM_NONE, "a fixed override (as for run)"},
     {"starts", RS_OPTION_INTEGER, RS_DIM_NONE, "points of the global stage (default 32 per free parameter)"},
@@ -51,7 +53,13 @@ void rs_help_calibrate(FILE *out)
             "  impacts:                          # the simulated impacts, in order; dvy, dvz, dw\n"
             "                                    # are set beside each one's net change over dt\n"
             "    - {impact: 1, time: {value: 0.16 s, uncertainty: 0.02 s},\n"
-            "       vy: {value: 29.5 mph, uncertainty: 0.7 mph}, vz: ..., w: ..., dvy: ..., dvz: ..., dw: ...}\n\n");
+            "       vy: {value: 29.5 mph, uncertainty: 0.7 mph}, vz: ..., w: ..., dvy: ..., dvz: ..., dw: ...}\n\n"
+            "TARGETS.csv: measured impacts, one row each in order, laid out like\n"
+            "tests/data/impacts-2008-01-0178.csv or 'rollsim analyze --csv' (the unit in each\n"
+            "column name): vy_i, vz_i, w_i, video_dvy, video_dvz, video_dw, each with its\n"
+            "uncertainty (vy_i_unc, vz_i_unc, w_i_unc, dvy_unc, dvz_unc, dw_unc). With analyze's\n"
+            "dt_s, window_start_s and pre_s the simulation is referred by free flight to the\n"
+            "measurement: v_z,i by +g (window start - pre), dVz by -g (dt_s - dt).\n\n");
     rs_option_value values[CALIBRATE_OPTION_COUNT];
     rs_option_set set = {"calibrate", calibrate_options, CALIBRATE_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
@@ -68,6 +76,9 @@ typedef struct target {
     char name[48];
     int impact;                 /* 1-based, for impact targets */
     double value, uncertainty;  /* SI */
+    /* From a CSV of measured impacts: vz_i measured `lead` s before the impact's start, dVz
+     * over a span of `span` s (0: as the simulation logs them, at the start and over dt). */
+    double lead, span;
 } target;
 
 typedef struct calibration {
@@ -102,8 +113,99 @@ static void read_value(rs_config_reader *rd, const rs_config_node *map, const ch
     x->uncertainty = rs_config_positive(rd, t, "uncertainty", dim, 1.0, true);
 }
 
+/* Targets from a CSV of measured impacts, one row per impact in order (the layout of
+ * tests/data/impacts-2008-01-0178.csv and of 'rollsim analyze --csv'): each of vy_i, vz_i, w_i,
+ * video_dvy, video_dvz, video_dw present with its uncertainty column (vy_i_unc, ..., dvy_unc,
+ * dvz_unc, dw_unc) becomes a target. analyze's dt_s (post - pre) and window_start_s, pre_s say
+ * over what span dVz was measured and how long before the impact vz_i. */
+static int csv_cell(const rs_csv_cells *t, const char *path, int row, int column, double scale,
+                    double *value, char *err, size_t errlen)
+{
+    const char *text = rs_csv_text(t, row, column);
+    char *end = NULL;
+    double v = text ? strtod(text, &end) : NAN;
+    if (!text || end == text || *end != '\0' || !isfinite(v))
+        return rs_error(err, errlen, "%s: line %d: column '%s': '%s' is not a number", path,
+                        row + 1, t->cells[0][column], text ? text : "");
+    *value = v * scale;
+    return 0;
+}
+
+static int read_csv_targets(const char *path, calibration *cal, char *err, size_t errlen)
+{
+    static const struct { const char *value, *unc, *name; rs_dimension dim; target_kind kind; }
+        columns[] = {
+            {"vy_i", "vy_i_unc", "vy", RS_DIM_SPEED, T_IMPACT_VY},
+            {"vz_i", "vz_i_unc", "vz", RS_DIM_SPEED, T_IMPACT_VZ},
+            {"w_i", "w_i_unc", "w", RS_DIM_ANGULAR_RATE, T_IMPACT_W},
+            {"video_dvy", "dvy_unc", "dvy", RS_DIM_SPEED, T_IMPACT_DVY},
+            {"video_dvz", "dvz_unc", "dvz", RS_DIM_SPEED, T_IMPACT_DVZ},
+            {"video_dw", "dw_unc", "dw", RS_DIM_ANGULAR_RATE, T_IMPACT_DW},
+        };
+    rs_csv_cells t;
+    if (rs_csv_read(path, &t, err, errlen) != 0) return -1;
+    int status = 0;
+    if (t.rows < 2) status = rs_error(err, errlen, "%s: expected a header line and impacts", path);
+    double s_span = 1.0, s_start = 1.0, s_pre = 1.0;
+    int span_col = rs_csv_unit_column(&t, "dt", RS_DIM_TIME, &s_span);
+    int start_col = rs_csv_unit_column(&t, "window_start", RS_DIM_TIME, &s_start);
+    int pre_col = rs_csv_unit_column(&t, "pre", RS_DIM_TIME, &s_pre);
+    bool measured_span = span_col >= 0 && start_col >= 0 && pre_col >= 0;
+    for (int row = 1; status == 0 && row < t.rows; row++) {
+        double span = 0.0, lead = 0.0, start, pre;
+        if (measured_span) {
+            status = csv_cell(&t, path, row, span_col, s_span, &span, err, errlen);
+            if (status == 0) status = csv_cell(&t, path, row, start_col, s_start, &start, err, errlen);
+            if (status == 0) status = csv_cell(&t, path, row, pre_col, s_pre, &pre, err, errlen);
+            lead = status == 0 ? start - pre : 0.0;
+        }
+        for (size_t k = 0; status == 0 && k < sizeof columns / sizeof columns[0]; k++) {
+            double scale, unc_scale;
+            int c = rs_csv_unit_column(&t, columns[k].value, columns[k].dim, &scale);
+            if (c < 0) continue;
+            int u = rs_csv_unit_column(&t, columns[k].unc, columns[k].dim, &unc_scale);
+            if (u < 0) {
+                status = rs_error(err, errlen, "%s: line 1: column '%s' has no uncertainty "
+                                  "column '%s_UNIT'", path, t.cells[0][c], columns[k].unc);
+                break;
+            }
+            if (cal->target_count == MAX_TARGETS) {
+                status = rs_error(err, errlen, "%s: more than %d targets", path, MAX_TARGETS);
+                break;
+            }
+            target *x = &cal->targets[cal->target_count];
+            *x = (target){.kind = columns[k].kind, .impact = row};
+            snprintf(x->name, sizeof x->name, "impact %d %s", row, columns[k].name);
+            status = csv_cell(&t, path, row, c, scale, &x->value, err, errlen);
+            if (status == 0) status = csv_cell(&t, path, row, u, unc_scale, &x->uncertainty, err,
+                                               errlen);
+            if (status == 0 && !(x->uncertainty > 0.0))
+                status = rs_error(err, errlen, "%s: line %d: column '%s': the uncertainty must "
+                                  "be > 0", path, row + 1, t.cells[0][u]);
+            if (columns[k].kind == T_IMPACT_VZ) x->lead = lead;
+            if (columns[k].kind == T_IMPACT_DVZ) x->span = span;
+            if (status == 0) cal->target_count++;
+        }
+    }
+    if (status == 0 && cal->target_count == 0)
+        status = rs_error(err, errlen, "%s: no targets: no vy_i, vz_i, w_i, video_dvy, video_dvz "
+                          "or video_dw column with its uncertainty", path);
+    rs_csv_free(&t);
+    return status;
+}
+
 static int read_targets(const char *path, calibration *cal, FILE *err)
 {
+    size_t length = strlen(path);
+    if (length > 4 && strcmp(path + length - 4, ".csv") == 0) {
+        char message[600];
+        cal->rest = -1;
+        if (read_csv_targets(path, cal, message, sizeof message) != 0) {
+            fprintf(err, "rollsim calibrate: --targets: %s\n", message);
+            return -1;
+        }
+        return 0;
+    }
     static const char *const rests[] = {"wheels", "passenger_side", "roof", "driver_side",
                                         "nose", "tail", NULL};
     rs_config *config;
@@ -165,11 +267,15 @@ static double simulated(const target *t, const rs_batch_result *r, bool *missing
         switch (t->kind) {
         case T_IMPACT_TIME: return m->time;
         case T_IMPACT_VY: return m->model.before.ground;
-        case T_IMPACT_VZ: return m->model.before.vertical;
+        /* referred by free flight to when and over what the measurement took them */
+        case T_IMPACT_VZ: return m->model.before.vertical + RS_STANDARD_GRAVITY * t->lead;
         case T_IMPACT_W: return m->model.before.roll_rate;
         /* what the vehicle did over dt, as a measurement sees it (impacts.csv net_*) */
         case T_IMPACT_DVY: return m->net_change.ground;
-        case T_IMPACT_DVZ: return m->net_change.vertical;
+        case T_IMPACT_DVZ:
+            return m->net_change.vertical -
+                   (t->span > 0.0 ? RS_STANDARD_GRAVITY * (t->span - m->model.contact.duration)
+                                  : 0.0);
         default: return m->net_change.roll_rate;
         }
     }
