@@ -57,6 +57,27 @@ void rs_batch_run_one(const rs_scenario_source *source, const rs_batch_assignmen
     free(scenario);
 }
 
+int rs_batch_check_paths(const rs_batch_def *def, char *err, size_t errlen)
+{
+    if (def->count < 1) return 0;
+    rs_batch_assignments a;
+    memset(&a, 0, sizeof a);
+    if (def->job(def->job_data, def->first, &a) != 0) return 0;   /* the job reports it */
+    rs_scenario *scenario = malloc(sizeof *scenario);
+    if (!scenario) return 0;
+    const char *texts[RS_BATCH_MAX_ASSIGNMENTS];
+    for (int k = 0; k < a.count; k++) texts[k] = a.text[k];
+    char message[RS_BATCH_ERROR_MAX] = "";
+    int status = rs_scenario_build(def->source, texts, a.count, scenario, message, sizeof message);
+    free(scenario);
+    /* The configuration reader's own words for a path nothing reads (sim/config.c). */
+    if (status != 0 && strstr(message, ": unknown key")) {
+        snprintf(err, errlen, "%s", message);
+        return -1;
+    }
+    return 0;
+}
+
 /* This process's jobs, on its threads. */
 static void run_local(const rs_batch_def *def, long first, long count, rs_batch_result *results)
 {

@@ -59,6 +59,12 @@ void rs_batch_run(const rs_batch_def *def, rs_batch_result *results);
 void rs_batch_run_one(const rs_scenario_source *source, const rs_batch_assignments *assignments,
                       rs_batch_result *result);
 
+/* Builds the first job's scenario: -1 with the message in err when one of its assignments names
+ * a path the scenario does not have (a misspelt --vary or --free key), which every job would
+ * fail the same way; 0 otherwise (a value that some jobs' scenarios refuse is theirs to report,
+ * as failed results). */
+int rs_batch_check_paths(const rs_batch_def *def, char *err, size_t errlen);
+
 /* The threads rs_batch_run will use for `threads` (0: all cores). */
 int rs_batch_threads(int threads);
 

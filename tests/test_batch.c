@@ -690,24 +690,36 @@ static void test_sweep_without_vary_is_refused(void **state)
 }
 
 /* An unknown key is refused by every run: each row failed, its reason naming the key. */
-static void test_sweep_unknown_key_rows_name_it(void **state)
+/* A misspelt key fails every run alike, so it is refused before any runs, by name, with the
+ * nearest valid paths, exit status 2 and no CSV: for sweep's --vary, montecarlo's --vary and
+ * calibrate's --free. (A value that only some runs refuse is a failed row: see below.) */
+static void test_unknown_batch_key_is_refused(void **state)
 {
     temp_dir *dir = *state;
     const char *csv = temp_output(dir, "sweep.csv");
     cli_run run = run_cli((const char *const[]){
         "sweep", DEFAULT_SCENARIO, "--vary", "vehicle.contact.roof.frictio=0.1,0.2", "--quiet",
         "--out", csv, NULL});
-    assert_contains(run.out, "2 failed");
+    assert_int_equal(run.status, RS_EXIT_USAGE);
+    assert_refused(&run, (const char *const[]){"--vary vehicle.contact.roof.frictio", "unknown",
+                                               "vehicle.contact.roof.friction", NULL});
     free_run(&run);
-    table t = read_table(csv);
-    assert_int_equal(t.rows, 2);
-    int status = column(&t.header, "status"), error = column(&t.header, "error");
-    for (int i = 0; i < 2; i++) {
-        assert_string_equal(t.row[i].field[status], "failed");
-        assert_contains(t.row[i].field[error], "vehicle.contact.roof.frictio");
-        assert_contains(t.row[i].field[error], "unknown");
-    }
-    free_table(&t);
+    assert_int_equal(access(csv, F_OK), -1);
+    run = run_cli((const char *const[]){"montecarlo", DEFAULT_SCENARIO, "--samples", "5",
+                                        "--vary", "launch.sped=normal(31mph,1mph)", "--quiet",
+                                        NULL});
+    assert_int_equal(run.status, RS_EXIT_USAGE);
+    assert_refused(&run, (const char *const[]){"--vary launch.sped", "launch.speed", NULL});
+    free_run(&run);
+    const char *targets = write_temp_file(dir, "targets.yaml",
+                                          "quarter_turns: {value: 4, uncertainty: 0.5}\n");
+    run = run_cli((const char *const[]){"calibrate", DEFAULT_SCENARIO, "--targets", targets,
+                                        "--free", "vehicle.contact.rof.friction=0.1:0.3",
+                                        "--quiet", NULL});
+    assert_int_equal(run.status, RS_EXIT_USAGE);
+    assert_refused(&run, (const char *const[]){"--free vehicle.contact.rof.friction",
+                                               "unknown", NULL});
+    free_run(&run);
 }
 
 static void test_montecarlo_unknown_distribution_is_named(void **state)
@@ -905,7 +917,7 @@ int main(void)
         WITH_DIR(test_calibrate_reproduces_synthetic_targets),
         cmocka_unit_test(test_sweep_malformed_vary_is_named),
         cmocka_unit_test(test_sweep_without_vary_is_refused),
-        WITH_DIR(test_sweep_unknown_key_rows_name_it),
+        WITH_DIR(test_unknown_batch_key_is_refused),
         cmocka_unit_test(test_montecarlo_unknown_distribution_is_named),
         cmocka_unit_test(test_montecarlo_zero_samples_is_refused),
         WITH_DIR(test_calibrate_reversed_free_range_is_refused),

@@ -622,6 +622,18 @@ int rs_cmd_calibrate(int argc, char **argv, FILE *out, FILE *err)
     if (status == RS_EXIT_OK && rs_load_scenario_source(&set, &source, err) != 0)
         status = RS_EXIT_FAILURE;
     if (status == RS_EXIT_OK) {
+        /* A misspelt --free key fails every point alike: say so now. */
+        cal->source = source;
+        stage_box probe = {.cal = cal, .boxes = 1, .width = 1.0};
+        rs_batch_def check = {source, global_job, &probe, 0, 1, 1, NULL, NULL};
+        char message[RS_BATCH_ERROR_MAX];
+        if (rs_batch_check_paths(&check, message, sizeof message) != 0) {
+            fprintf(err, "rollsim calibrate: --free %s\n",
+                    strncmp(message, "--set ", 6) == 0 ? message + 6 : message);
+            status = RS_EXIT_USAGE;
+        }
+    }
+    if (status == RS_EXIT_OK) {
         rs_sim_init();
         rs_sim_thread_init();
         cal->source = source;

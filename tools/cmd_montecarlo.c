@@ -293,6 +293,15 @@ int rs_cmd_montecarlo(int argc, char **argv, FILE *out, FILE *err)
     rs_batch_result *results = NULL;
     if (status == RS_EXIT_OK && rs_load_scenario_source(&set, &source, err) != 0)
         status = RS_EXIT_FAILURE;
+    if (status == RS_EXIT_OK) {   /* a misspelt --vary key fails every sample alike: say so now */
+        rs_batch_def check = {source, mc_job, in, 0, samples, 1, NULL, NULL};
+        char message[RS_BATCH_ERROR_MAX];
+        if (rs_batch_check_paths(&check, message, sizeof message) != 0) {
+            fprintf(err, "rollsim montecarlo: --vary %s\n",
+                    strncmp(message, "--set ", 6) == 0 ? message + 6 : message);
+            status = RS_EXIT_USAGE;
+        }
+    }
     if (status == RS_EXIT_OK && !(results = calloc((size_t)samples, sizeof *results))) {
         fprintf(err, "rollsim montecarlo: out of memory for %ld samples\n", samples);
         status = RS_EXIT_FAILURE;

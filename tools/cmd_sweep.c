@@ -179,6 +179,15 @@ static int sweep(rs_option_set *options, FILE *out, FILE *err)
     rs_scenario_source *source = NULL;
     rs_batch_result *results = NULL;
     if (rs_load_scenario_source(&set, &source, err) != 0) status = RS_EXIT_FAILURE;
+    if (status == RS_EXIT_OK) {   /* a misspelt --vary key fails every run alike: say so now */
+        rs_batch_def check = {source, sweep_job, &grid, 0, grid.runs, 1, NULL, NULL};
+        char message[RS_BATCH_ERROR_MAX];
+        if (rs_batch_check_paths(&check, message, sizeof message) != 0) {
+            fprintf(err, "rollsim sweep: --vary %s\n",
+                    strncmp(message, "--set ", 6) == 0 ? message + 6 : message);
+            status = RS_EXIT_USAGE;
+        }
+    }
     if (status == RS_EXIT_OK && !(results = calloc((size_t)grid.runs, sizeof *results))) {
         fprintf(err, "rollsim sweep: out of memory for %ld runs\n", grid.runs);
         status = RS_EXIT_FAILURE;
