@@ -850,6 +850,26 @@ static void test_calibrate_reads_impact_csvs(void **state)
     free_run(&run);
 }
 
+/* The shipped targets of the paper's test (configs/targets/j2114-ford-suv-paper.yaml) read as 13
+ * targets: the deceleration and six measurements of each of the first two impacts. */
+static void test_shipped_targets_read(void **state)
+{
+    (void)state;
+    cli_run run = run_cli((const char *const[]){
+        "calibrate", DEFAULT_SCENARIO, "--targets",
+        ROLLSIM_CONFIGS "/targets/j2114-ford-suv-paper.yaml", "--free",
+        "launch.trip_friction=0.7:0.9", "--starts", "2", "--refine", "1", "--json", "--quiet",
+        NULL});
+    assert_succeeded(&run);
+    cJSON *json = cJSON_Parse(run.out);
+    assert_non_null(json);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(json, "residuals")), 13);
+    residual_named(json, "average_deceleration");
+    residual_named(json, "impact 2 dw");
+    cJSON_Delete(json);
+    free_run(&run);
+}
+
 static void test_calibrate_unknown_target_key_is_named(void **state)
 {
     temp_dir *dir = *state;
@@ -924,6 +944,7 @@ int main(void)
         WITH_DIR(test_calibrate_missing_targets_file_is_named),
         WITH_DIR(test_calibrate_unknown_target_key_is_named),
         WITH_DIR(test_calibrate_reads_impact_csvs),
+        cmocka_unit_test(test_shipped_targets_read),
         WITH_DIR(test_sweep_failed_run_is_a_row_and_the_others_run),
     };
 #undef WITH_DIR
