@@ -232,18 +232,29 @@ static void set_mode(run_context *c, mode m)
     dWorldSetGravity(c->world, 0, 0, m == MODE_CONTACT ? -c->gravity : 0);
 }
 
+/* How much of pulse p acts between from and to: the overlap of the two spans, and the
+ * displacement per unit acceleration it gives by `to` (its own, and the speed it gave since).
+ * False when they do not overlap. */
+static bool pulse_share(const impact_pulse *p, double from, double to, double *overlap,
+                        double *displacement)
+{
+    double lo = fmax(from, p->start), hi = fmin(to, p->end);
+    *overlap = hi - lo;
+    if (!(*overlap > 0.0)) return false;
+    *displacement = 0.5 * *overlap * *overlap + *overlap * (to - hi);
+    return true;
+}
+
 /* Adds the impacts' share of [t, t + h] to s; the energy each adds goes into work[]. */
 static void apply_pulses(const run_context *c, double t, double h, rs_body_state *s,
                          double work[MAX_PULSES])
 {
     for (int i = 0; i < c->pulse_count; i++) {
         const impact_pulse *p = &c->pulses[i];
-        double from = fmax(t, p->start), to = fmin(t + h, p->end), overlap = to - from;
+        double overlap, displacement, turn[3];
         work[i] = 0.0;
-        if (!(overlap > 0.0)) continue;
-        /* Displacement by the end of the step: the pulse's own, and the speed it gave since;
-         * likewise the turn (ODE turned the body by the angular velocity it had). */
-        double displacement = 0.5 * overlap * overlap + overlap * (t + h - to), turn[3];
+        /* Moved and turned as well (ODE turned the body by the angular velocity it had). */
+        if (!pulse_share(p, t, t + h, &overlap, &displacement)) continue;
         double before = mechanical_energy(c, s);
         for (int k = 0; k < 3; k++) {
             s->position[k] += p->acceleration[k] * displacement;
@@ -591,18 +602,26 @@ static bool impact_model(const run_context *c, int part, const rs_body_state *s,
     return true;
 }
 
+/* The impact's velocity change in the world: dVy t + dVz n (its dw is about l). */
+static void world_change(const rs_impact_record *rec, double dv[3])
+{
+    const rs_roll_plane_velocity *d = &rec->result.change;
+    for (int k = 0; k < 3; k++)
+        dv[k] = d->ground * rec->ground_direction[k] + d->vertical * rec->normal[k];
+}
+
 /* A pulse of `share` of the impact's change (dv, dw) plus `support` of the gravity impulse
  * g dt n, at a constant rate over [start, end]. */
 static impact_pulse make_pulse(const rs_impact_record *rec, int index, double start, double end,
                                double share, double support, bool closes)
 {
     impact_pulse p = {.impact = index, .start = start, .end = end, .closes = closes};
-    const rs_roll_plane_velocity *d = &rec->result.change;
     double span = end - start, g_dt = rec->model.contact.gravity * rec->model.contact.duration;
+    double dv[3], dw = rec->result.change.roll_rate;
+    world_change(rec, dv);
     for (int k = 0; k < 3; k++) {
-        double dv = d->ground * rec->ground_direction[k] + d->vertical * rec->normal[k];
-        p.acceleration[k] = (share * dv + support * g_dt * rec->normal[k]) / span;
-        p.angular[k] = share * d->roll_rate * rec->roll_axis[k] / span;
+        p.acceleration[k] = (share * dv[k] + support * g_dt * rec->normal[k]) / span;
+        p.angular[k] = share * dw * rec->roll_axis[k] / span;
     }
     return p;
 }
@@ -623,7 +642,6 @@ static impact_pulse make_pulse(const rs_impact_record *rec, int index, double st
 static int impact_pulses(const run_context *c, rs_impact_record *rec, int index, rs_body_state *s,
                          impact_pulse pulses[3])
 {
-    const rs_roll_plane_velocity *d = &rec->result.change;
     double dt = rec->model.contact.duration, t0 = s->time, t1 = t0 + dt;
     double e = rec->model.contact.restitution, at_once = 0.0, gravity_at_once = 0.0;
     int count = 0;
@@ -656,11 +674,11 @@ static int impact_pulses(const run_context *c, rs_impact_record *rec, int index,
         at_once = gravity_at_once = 1.0;
         break;
     }
-    double g_dt = rec->model.contact.gravity * dt;
+    double g_dt = rec->model.contact.gravity * dt, dv[3], dw = rec->result.change.roll_rate;
+    world_change(rec, dv);
     for (int k = 0; k < 3; k++) {
-        double dv = d->ground * rec->ground_direction[k] + d->vertical * rec->normal[k];
-        s->velocity[k] += at_once * dv + gravity_at_once * g_dt * rec->normal[k];
-        s->angular_velocity[k] += at_once * d->roll_rate * rec->roll_axis[k];
+        s->velocity[k] += at_once * dv[k] + gravity_at_once * g_dt * rec->normal[k];
+        s->angular_velocity[k] += at_once * dw * rec->roll_axis[k];
     }
     return count;
 }
@@ -997,9 +1015,8 @@ static void pulse_motion(const run_context *c, double from, double t, double dv[
     for (int k = 0; k < 3; k++) dv[k] = dw[k] = dx[k] = 0.0;
     for (int i = 0; i < c->pulse_count; i++) {
         const impact_pulse *p = &c->pulses[i];
-        double lo = fmax(from, p->start), hi = fmin(t, p->end), overlap = hi - lo;
-        if (!(overlap > 0.0)) continue;
-        double displacement = 0.5 * overlap * overlap + overlap * (t - hi);
+        double overlap, displacement;
+        if (!pulse_share(p, from, t, &overlap, &displacement)) continue;
         for (int k = 0; k < 3; k++) {
             dv[k] += p->acceleration[k] * overlap;
             dw[k] += p->angular[k] * overlap;
@@ -1018,6 +1035,8 @@ static void record_between(run_context *c, const rs_body_state *a, const rs_body
 {
     if (!c->run->record_trajectory) return;
     double period = 1.0 / c->set->trajectory_rate;
+    double dw_end[3] = {0}, unused[6];   /* the impacts' share of the step's angular change */
+    if (flight) pulse_motion(c, a->time, b->time, unused, dw_end, unused + 3);
     while (c->next_sample_time <= b->time + 1e-12) {
         double tau = c->next_sample_time - a->time, span = b->time - a->time;
         double f = span > 0.0 ? tau / span : 1.0;
@@ -1030,11 +1049,8 @@ static void record_between(run_context *c, const rs_body_state *a, const rs_body
             norm += s.orientation[i] * s.orientation[i];
         }
         for (int i = 0; i < 4; i++) s.orientation[i] /= sqrt(norm);
-        double dv[3] = {0}, dw[3] = {0}, dx[3] = {0}, dw_end[3] = {0}, unused[6];
-        if (flight) {
-            pulse_motion(c, a->time, s.time, dv, dw, dx);
-            pulse_motion(c, a->time, b->time, unused, dw_end, unused + 3);
-        }
+        double dv[3] = {0}, dw[3] = {0}, dx[3] = {0};
+        if (flight) pulse_motion(c, a->time, s.time, dv, dw, dx);
         for (int i = 0; i < 3; i++) {
             s.angular_velocity[i] = (1 - f) * a->angular_velocity[i] +
                                     f * (b->angular_velocity[i] - dw_end[i]) + dw[i];
