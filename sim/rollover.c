@@ -891,7 +891,8 @@ static void add_contact_joint(run_context *c, const rs_body_state *s, const cont
     contact.geom.depth = cp->depth;
     dJointID joint = dJointCreateContact(c->world, c->contacts, &contact);
     dJointAttach(joint, c->body, 0);
-    if (c->feedback_count < MAX_CONTACTS) dJointSetFeedback(joint, &c->feedback[c->feedback_count++]);
+    if (c->feedback_count < MAX_CONTACTS)
+        dJointSetFeedback(joint, &c->feedback[c->feedback_count++]);
 }
 
 /* The work the contact joints' forces did on the body over a step of h, from their feedback:

@@ -118,19 +118,6 @@ static void read_value(rs_config_reader *rd, const rs_config_node *map, const ch
  * video_dvy, video_dvz, video_dw present with its uncertainty column (vy_i_unc, ..., dvy_unc,
  * dvz_unc, dw_unc) becomes a target. analyze's dt_s (post - pre) and window_start_s, pre_s say
  * over what span dVz was measured and how long before the impact vz_i. */
-static int csv_cell(const rs_csv_cells *t, const char *path, int row, int column, double scale,
-                    double *value, char *err, size_t errlen)
-{
-    const char *text = rs_csv_text(t, row, column);
-    char *end = NULL;
-    double v = text ? strtod(text, &end) : NAN;
-    if (!text || end == text || *end != '\0' || !isfinite(v))
-        return rs_error(err, errlen, "%s: line %d: column '%s': '%s' is not a number", path,
-                        row + 1, t->cells[0][column], text ? text : "");
-    *value = v * scale;
-    return 0;
-}
-
 static int read_csv_targets(const char *path, calibration *cal, char *err, size_t errlen)
 {
     static const struct { const char *value, *unc, *name; rs_dimension dim; target_kind kind; }
@@ -154,9 +141,11 @@ static int read_csv_targets(const char *path, calibration *cal, char *err, size_
     for (int row = 1; status == 0 && row < t.rows; row++) {
         double span = 0.0, lead = 0.0, start, pre;
         if (measured_span) {
-            status = csv_cell(&t, path, row, span_col, s_span, &span, err, errlen);
-            if (status == 0) status = csv_cell(&t, path, row, start_col, s_start, &start, err, errlen);
-            if (status == 0) status = csv_cell(&t, path, row, pre_col, s_pre, &pre, err, errlen);
+            status = rs_csv_number(&t, path, row, span_col, s_span, &span, err, errlen);
+            if (status == 0)
+                status = rs_csv_number(&t, path, row, start_col, s_start, &start, err, errlen);
+            if (status == 0)
+                status = rs_csv_number(&t, path, row, pre_col, s_pre, &pre, err, errlen);
             lead = status == 0 ? start - pre : 0.0;
         }
         for (size_t k = 0; status == 0 && k < sizeof columns / sizeof columns[0]; k++) {
@@ -176,9 +165,9 @@ static int read_csv_targets(const char *path, calibration *cal, char *err, size_
             target *x = &cal->targets[cal->target_count];
             *x = (target){.kind = columns[k].kind, .impact = row};
             snprintf(x->name, sizeof x->name, "impact %d %s", row, columns[k].name);
-            status = csv_cell(&t, path, row, c, scale, &x->value, err, errlen);
-            if (status == 0) status = csv_cell(&t, path, row, u, unc_scale, &x->uncertainty, err,
-                                               errlen);
+            status = rs_csv_number(&t, path, row, c, scale, &x->value, err, errlen);
+            if (status == 0)
+                status = rs_csv_number(&t, path, row, u, unc_scale, &x->uncertainty, err, errlen);
             if (status == 0 && !(x->uncertainty > 0.0))
                 status = rs_error(err, errlen, "%s: line %d: column '%s': the uncertainty must "
                                   "be > 0", path, row + 1, t.cells[0][u]);

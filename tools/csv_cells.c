@@ -2,6 +2,7 @@
 
 #include <csv.h>
 #include <errno.h>
+#include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -147,4 +148,17 @@ int rs_csv_unit_column(const rs_csv_cells *cells, const char *base, rs_dimension
             return c;
     }
     return -1;
+}
+
+int rs_csv_number(const rs_csv_cells *cells, const char *path, int row, int column, double scale,
+                  double *value, char *err, size_t errlen)
+{
+    const char *text = rs_csv_text(cells, row, column);
+    char *end = NULL;
+    double v = text ? strtod(text, &end) : NAN;
+    if (!text || end == text || *end != '\0' || !isfinite(v))
+        return rs_error(err, errlen, "%s: line %d: column '%s': '%s' is not a finite number",
+                        path, row + 1, cells->cells[0][column], text ? text : "");
+    *value = v * scale;
+    return 0;
 }

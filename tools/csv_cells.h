@@ -25,6 +25,11 @@ const char *rs_csv_text(const rs_csv_cells *cells, int row, int column);
 /* The column whose header (row 0) is exactly name, or -1. */
 int rs_csv_column(const rs_csv_cells *cells, const char *name);
 
+/* The finite number in a cell, times scale: 0; or -1 with err "PATH: line N: column 'NAME':
+ * 'TEXT' is not a finite number" (path names the file in the message). */
+int rs_csv_number(const rs_csv_cells *cells, const char *path, int row, int column, double scale,
+                  double *value, char *err, size_t errlen);
+
 /* The SI scale of a column name's unit word (mph, mps, kmh, fps, degps, radps, deg, rad, in, ft,
  * m, cm, mm, lb, kg, N, s, ms, ftlb, J) when it is of dimension dim: 0, or -1. */
 int rs_csv_unit_scale(const char *word, rs_dimension dim, double *scale);

@@ -32,17 +32,13 @@ static double cell(row_reader *rd, const char *base, rs_dimension dim, bool requ
         }
         return NAN;
     }
-    const char *text = rs_csv_text(rd->t, rd->row, c);
-    if (!text && !required) return NAN;
-    char *end = NULL;
-    double v = text ? strtod(text, &end) : NAN;
-    if (!text || end == text || *end != '\0' || !isfinite(v)) {
-        snprintf(rd->err, rd->errlen, "%s: line %d: column '%s': '%s' is not a finite number",
-                 rd->path, rd->row + 1, rd->t->cells[0][c], text ? text : "");
+    if (!rs_csv_text(rd->t, rd->row, c) && !required) return NAN;
+    double v;
+    if (rs_csv_number(rd->t, rd->path, rd->row, c, scale, &v, rd->err, rd->errlen) != 0) {
         rd->failed = 1;
         return NAN;
     }
-    return v * scale;
+    return v;
 }
 
 static void text_cell(row_reader *rd, const char *base, char *out, size_t size, const char *fallback)
