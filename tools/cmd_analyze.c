@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "sim/analysis.h"
+#include "tools/atomic_file.h"
 #include "sim/error.h"
 #include "tools/cli.h"
 #include "tools/csv_cells.h"
@@ -1040,18 +1041,21 @@ static void series_row(FILE *f, const rs_motion_estimate *e, rs_unit_system u)
 
 static int write_series(const char *path, const analysis *a, FILE *err)
 {
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        fprintf(err, "rollsim analyze: --series %s: cannot write: %s\n", path, strerror(errno));
+    rs_atomic_file file;
+    char message[RS_ATOMIC_PATH_MAX + 128];
+    if (rs_atomic_open(&file, path, message, sizeof message) != 0) {
+        fprintf(err, "rollsim analyze: --series %s\n", message);
         return -1;
     }
-    series_header(f, a->units);
+    series_header(file.stream, a->units);
     for (int i = 0; i < a->series.count; i++)
-        if (a->series.estimates[i].has_velocity) series_row(f, &a->series.estimates[i], a->units);
-    bool failed = ferror(f) != 0;
-    if (fclose(f) != 0) failed = true;
-    if (failed) fprintf(err, "rollsim analyze: --series %s: write failed\n", path);
-    return failed ? -1 : 0;
+        if (a->series.estimates[i].has_velocity)
+            series_row(file.stream, &a->series.estimates[i], a->units);
+    if (rs_atomic_commit(&file, message, sizeof message) != 0) {
+        fprintf(err, "rollsim analyze: --series %s\n", message);
+        return -1;
+    }
+    return 0;
 }
 
 /* ---- the command ----------------------------------------------------------------------- */

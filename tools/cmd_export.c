@@ -10,6 +10,7 @@
 #include "sim/error.h"
 #include "sim/scenario.h"
 #include "sim/vec3.h"
+#include "tools/atomic_file.h"
 #include "tools/cli.h"
 #include "tools/gltf.h"
 #include "tools/run_output.h"
@@ -655,8 +656,9 @@ static double unwrap(double a, double previous)
 static int write_csv_anim(const char *path, const trajectory *t, rs_unit_system units, char *err,
                           size_t errlen)
 {
-    FILE *f = fopen(path, "w");
-    if (!f) return rs_error(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+    rs_atomic_file file;
+    if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
+    FILE *f = file.stream;
     bool feet = units == RS_UNITS_US;
     fprintf(f, "# rollsim csv-anim: Time [s]; X, Y, Z [%s]: the CG in the world frame (x along the "
                "travel, y left, z up); Roll, Pitch, Yaw [deg]: intrinsic z-y-x Euler angles (yaw "
@@ -677,9 +679,7 @@ static int write_csv_anim(const char *path, const trajectory *t, rs_unit_system 
         fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f\n", t->time[i], p[0] * scale, p[1] * scale,
                 p[2] * scale, roll * DEG, pitch * DEG, yaw * DEG);
     }
-    bool failed = ferror(f) != 0;
-    if (fclose(f) != 0) failed = true;
-    return failed ? rs_error(err, errlen, "%s: write failed", path) : 0;
+    return rs_atomic_commit(&file, err, errlen);
 }
 
 /* ---- the command ----------------------------------------------------------------------------- */

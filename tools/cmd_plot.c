@@ -8,6 +8,7 @@
 #include "tools/cli.h"
 #include "tools/plot.h"
 #include "tools/plot_internal.h"
+#include "tools/run_dir.h"
 
 static const rs_option_spec plot_options[] = {
     {"out", RS_OPTION_TEXT, RS_DIM_NONE,
@@ -163,6 +164,11 @@ static rs_scenario *load_geometry(const rs_option_set *set, const rs_plot_run *r
     return NULL;
 }
 
+static void picture_written(void *data, const char *path)
+{
+    rs_run_dir_wrote(data, path);
+}
+
 static int plot_directory(const char *dir, const rs_option_set *set, rs_plot_settings *s,
                           FILE *err)
 {
@@ -174,10 +180,20 @@ static int plot_directory(const char *dir, const rs_option_set *set, rs_plot_set
     }
     int status;
     rs_scenario *geometry = load_geometry(set, &run, &status, err);
+    /* Pictures drawn into the run directory are the run's: locked while drawn, and in its
+     * manifest, so that the next run there removes them. */
+    rs_run_dir run_dir;
+    bool into_run_dir = !s->out_dir;
+    if (status == 0 && into_run_dir) {
+        status = rs_run_dir_open(&run_dir, dir, "plot", err);
+        s->wrote = picture_written;
+        s->wrote_data = &run_dir;
+    }
     if (status == 0) {
         run.geometry = geometry;
         if (!s->out_dir) s->out_dir = dir;
         status = rs_plot_run_pictures(&run, s, err);
+        if (into_run_dir && rs_run_dir_close(&run_dir, false, "plot", err) != 0) status = -1;
     }
     free(geometry);
     rs_plot_run_free(&run);
@@ -269,10 +285,11 @@ int rs_cmd_plot(int argc, char **argv, FILE *out, FILE *err)
 }
 
 int rs_plot_run_dir(const char *dir, const rs_scenario *scenario, rs_unit_system units,
-                    FILE *err)
+                    void (*wrote)(void *data, const char *path), void *wrote_data, FILE *err)
 {
     if (rs_plot_check_devices(err) != 0) return -1;
-    rs_plot_settings s = {.units = units, .formats = RS_PLOT_PNG, .out_dir = dir, .prefix = ""};
+    rs_plot_settings s = {.units = units, .formats = RS_PLOT_PNG, .out_dir = dir, .prefix = "",
+                          .wrote = wrote, .wrote_data = wrote_data};
     rs_plot_run run;
     char message[8400];
     if (rs_plot_run_read(dir, &run, message, sizeof message) != 0) {

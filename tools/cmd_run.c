@@ -7,6 +7,7 @@
 #include "sim/rollover.h"
 #include "tools/cli.h"
 #include "tools/plot.h"
+#include "tools/run_dir.h"
 #include "tools/run_output.h"
 
 static const rs_option_spec run_options[] = {
@@ -35,32 +36,30 @@ void rs_help_run(FILE *out)
     rs_print_option_help(&set, out);
 }
 
-static int make_directory(const char *path, FILE *err)
+static void picture_written(void *data, const char *path)
 {
-    if (mkdir(path, 0777) == 0 || errno == EEXIST) {
-        struct stat st;
-        if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) return 0;
-    }
-    fprintf(err, "rollsim run: --out %s: cannot create the directory: %s\n", path,
-            strerror(errno == 0 ? ENOTDIR : errno));
-    return -1;
+    rs_run_dir_wrote(data, path);
 }
 
-static int write_outputs(const char *dir, const rs_scenario *sc, const rs_run *run,
+/* The run's files, each whole or not at all, recorded in the directory's manifest. */
+static int write_outputs(rs_run_dir *dir, const rs_scenario *sc, const rs_run *run,
                          rs_unit_system units, const cJSON *summary, FILE *err)
 {
-    char path[4096], message[4200];
-    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    char path[4200], message[4400];
+    snprintf(path, sizeof path, "%s/trajectory.csv", dir->path);
     int status = rs_write_trajectory_csv(path, run, units, message, sizeof message);
     if (status == 0) {
-        snprintf(path, sizeof path, "%s/impacts.csv", dir);
+        rs_run_dir_wrote(dir, path);
+        snprintf(path, sizeof path, "%s/impacts.csv", dir->path);
         status = rs_write_impacts_csv(path, sc, run, units, message, sizeof message);
     }
     if (status == 0) {
-        snprintf(path, sizeof path, "%s/summary.json", dir);
+        rs_run_dir_wrote(dir, path);
+        snprintf(path, sizeof path, "%s/summary.json", dir->path);
         status = rs_write_json(path, summary, message, sizeof message);
     }
-    if (status != 0) fprintf(err, "rollsim run: %s\n", message);
+    if (status == 0) rs_run_dir_wrote(dir, path);
+    else fprintf(err, "rollsim run: %s\n", message);
     return status;
 }
 
@@ -126,7 +125,8 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
     rs_scenario *scenario;
     if (rs_load_scenario_option(&set, &scenario, err) != 0) return RS_EXIT_FAILURE;
     const char *dir = rs_option_is_set(&set, "out") ? rs_option(&set, "out")->text : NULL;
-    if (dir && make_directory(dir, err) != 0) {
+    rs_run_dir out_dir;   /* locked from here until its files are written */
+    if (dir && rs_run_dir_open(&out_dir, dir, "run", err) != 0) {
         free(scenario);
         return RS_EXIT_FAILURE;
     }
@@ -142,9 +142,10 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
         const rs_option_value *sets = rs_option(&set, "set");
         cJSON *summary = rs_summary_json(scenario, &run, sets ? sets->items : NULL,
                                          sets ? sets->item_count : 0);
-        if (dir && write_outputs(dir, scenario, &run, units, summary, err) != 0)
+        if (dir && write_outputs(&out_dir, scenario, &run, units, summary, err) != 0)
             status = RS_EXIT_FAILURE;
-        else if (rs_option_is_set(&set, "plot") && rs_plot_run_dir(dir, scenario, units, err) != 0)
+        else if (rs_option_is_set(&set, "plot") &&
+                 rs_plot_run_dir(dir, scenario, units, picture_written, &out_dir, err) != 0)
             status = RS_EXIT_FAILURE;
         else if (rs_option_is_set(&set, "json")) {
             char *text = cJSON_Print(summary);
@@ -155,6 +156,8 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
         }
         cJSON_Delete(summary);
     }
+    if (dir && rs_run_dir_close(&out_dir, status == RS_EXIT_OK, "run", err) != 0)
+        status = RS_EXIT_FAILURE;
     rs_run_free(&run);
     free(scenario);
     return status;

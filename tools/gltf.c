@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "sim/error.h"
+#include "tools/atomic_file.h"
 
 /* ---- the document and its binary buffer -------------------------------------------------- */
 
@@ -196,11 +197,12 @@ int rs_glb_write(rs_glb *glb, const char *path, char *err, size_t errlen)
         free(text);
         return rs_error(err, errlen, "%s: %zu bytes is too large for a .glb", path, total);
     }
-    FILE *f = fopen(path, "wb");
-    if (!f) {
+    rs_atomic_file file;
+    if (rs_atomic_open(&file, path, err, errlen) != 0) {
         free(text);
-        return rs_error(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+        return -1;
     }
+    FILE *f = file.stream;
     unsigned char header[20];
     put_u32(header, RS_GLB_MAGIC);
     put_u32(header + 4, 2);
@@ -218,9 +220,7 @@ int rs_glb_write(rs_glb *glb, const char *path, char *err, size_t errlen)
         fwrite(glb->bin, 1, glb->bin_size, f);
         for (size_t i = glb->bin_size; i < bin_padded; i++) fputc(0, f);
     }
-    bool failed = ferror(f) != 0;
-    if (fclose(f) != 0) failed = true;
-    return failed ? rs_error(err, errlen, "%s: write failed", path) : 0;
+    return rs_atomic_commit(&file, err, errlen);
 }
 
 /* ---- meshes ------------------------------------------------------------------------------- */

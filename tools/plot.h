@@ -15,7 +15,8 @@ struct rs_scenario;
  * `units`. The filmstrip takes the geometry of `scenario` (the run's own, with its --set
  * overrides); NULL: that of the scenario file that summary.json names. 0, or -1 after printing
  * the reason to err. */
+/* wrote (may be NULL) is told the path of each picture written. */
 int rs_plot_run_dir(const char *dir, const struct rs_scenario *scenario, rs_unit_system units,
-                    FILE *err);
+                    void (*wrote)(void *data, const char *path), void *wrote_data, FILE *err);
 
 #endif

@@ -8,6 +8,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "tools/atomic_file.h"
+
 static const struct {
     unsigned bit;
     const char *device, *extension;
@@ -69,17 +71,19 @@ int rs_plot_figure(const rs_plot_settings *s, const char *name, int default_widt
         char path[4400];
         snprintf(path, sizeof path, "%s/%s%s.%s", s->out_dir, s->prefix, name,
                  formats[f].extension);
-        /* PLplot does not say when it cannot write: find out first. */
-        FILE *probe = fopen(path, "wb");
-        if (!probe) {
-            fprintf(err, "rollsim plot: %s: cannot write: %s\n", path, strerror(errno));
+        /* PLplot does not say when it cannot write: the temporary file it will write is made
+         * first, and renamed over the picture once PLplot has drawn it. */
+        rs_atomic_file picture;
+        char message[RS_ATOMIC_PATH_MAX + 128];
+        if (rs_atomic_open_path(&picture, path, message, sizeof message) != 0) {
+            fprintf(err, "rollsim plot: %s\n", message);
             return -1;
         }
-        fclose(probe);
+        const char *drawn = picture.temp_path[0] ? picture.temp_path : picture.path;
         PLINT stream;
         plmkstrm(&stream);
         plsdev(formats[f].device);
-        plsfnam(path);
+        plsfnam(drawn);
         plspage(0.0, 0.0, width, height, 0, 0);
         plscmap0n(RS_COL_COUNT);
         for (int c = 0; c < RS_COL_COUNT; c++)
@@ -93,12 +97,17 @@ int rs_plot_figure(const rs_plot_settings *s, const char *name, int default_widt
         current_page = NULL;
         plend1();
         struct stat st;
-        if (stat(path, &st) != 0 || st.st_size == 0) {
+        if (stat(drawn, &st) != 0 || st.st_size == 0) {
             fprintf(err, "rollsim plot: %s: PLplot wrote nothing (is plplot-driver-cairo "
                          "installed?)\n", path);
-            remove(path);
+            rs_atomic_abandon(&picture);
             return -1;
         }
+        if (rs_atomic_commit(&picture, message, sizeof message) != 0) {
+            fprintf(err, "rollsim plot: %s\n", message);
+            return -1;
+        }
+        if (s->wrote) s->wrote(s->wrote_data, path);
         if (s->out) fprintf(s->out, "wrote %s\n", path);
     }
     return 0;

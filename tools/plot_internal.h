@@ -25,6 +25,8 @@ typedef struct rs_plot_settings {
     const char *out_dir;       /* where the pictures go */
     const char *prefix;        /* "" or "name-" before each picture's name */
     FILE *out;                 /* "wrote PATH" lines; NULL: silent */
+    void (*wrote)(void *data, const char *path);   /* told of each picture written; may be NULL */
+    void *wrote_data;
 } rs_plot_settings;
 
 /* ---- quantities -------------------------------------------------------------------------- */

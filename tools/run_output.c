@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "sim/vec3.h"
+#include "tools/atomic_file.h"
 #include "tools/report.h"
 
 #define DEG (180.0 / M_PI)
@@ -249,26 +250,12 @@ void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, rs
     fprintf(out, "  state hash %s\n", hash);
 }
 
-static FILE *open_for_writing(const char *path, char *err, size_t errlen)
-{
-    FILE *f = fopen(path, "w");
-    if (!f) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-    return f;
-}
-
-static int close_written(FILE *f, const char *path, char *err, size_t errlen)
-{
-    bool failed = ferror(f) != 0;
-    if (fclose(f) != 0) failed = true;
-    if (failed) snprintf(err, errlen, "%s: write failed", path);
-    return failed ? -1 : 0;
-}
-
 int rs_write_trajectory_csv(const char *path, const rs_run *run, rs_unit_system u, char *err,
                             size_t errlen)
 {
-    FILE *f = open_for_writing(path, err, errlen);
-    if (!f) return -1;
+    rs_atomic_file file;
+    if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
+    FILE *f = file.stream;
     const char *d = u == RS_UNITS_US ? "ft" : "m", *v = u == RS_UNITS_US ? "mph" : "mps";
     fprintf(f, "t_s,x_%s,y_%s,z_%s,roll_deg,pitch_deg,yaw_deg,qw,qx,qy,qz,vx_%s,vy_%s,vz_%s,"
                "roll_rate_degps,pitch_rate_degps,yaw_rate_degps,impact\n", d, d, d, v, v, v);
@@ -283,7 +270,7 @@ int rs_write_trajectory_csv(const char *path, const rs_run *run, rs_unit_system 
                 rs_to_output(s->velocity[2], RS_DIM_SPEED, u), s->body_rates[0] * DEG,
                 s->body_rates[1] * DEG, s->body_rates[2] * DEG, s->impact ? 1 : 0);
     }
-    return close_written(f, path, err, errlen);
+    return rs_atomic_commit(&file, err, errlen);
 }
 
 /* The parts of an impact's contact region, joined by '+'. */
@@ -303,8 +290,9 @@ static const char *region_names(const rs_vehicle *v, unsigned parts, char *out, 
 int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *run,
                          rs_unit_system u, char *err, size_t errlen)
 {
-    FILE *f = open_for_writing(path, err, errlen);
-    if (!f) return -1;
+    rs_atomic_file file;
+    if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
+    FILE *f = file.stream;
     const char *v = u == RS_UNITS_US ? "mph" : "mps", *l = u == RS_UNITS_US ? "in" : "m";
     const char *e = u == RS_UNITS_US ? "ftlb" : "J", *m = u == RS_UNITS_US ? "weight_lb" : "mass_kg";
     const char *p = u == RS_UNITS_US ? "lbfs" : "Ns", *x = u == RS_UNITS_US ? "ft" : "m";
@@ -349,15 +337,16 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
                 region_names(&sc->vehicle, r->contact_parts, region, sizeof region), r->bottomed,
                 r->bottomed_part >= 0 ? sc->vehicle.parts[r->bottomed_part].name : "");
     }
-    return close_written(f, path, err, errlen);
+    return rs_atomic_commit(&file, err, errlen);
 }
 
 int rs_write_json(const char *path, const cJSON *json, char *err, size_t errlen)
 {
-    FILE *f = open_for_writing(path, err, errlen);
-    if (!f) return -1;
+    rs_atomic_file file;
+    if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
+    FILE *f = file.stream;
     char *text = cJSON_Print(json);
     fprintf(f, "%s\n", text);
     free(text);
-    return close_written(f, path, err, errlen);
+    return rs_atomic_commit(&file, err, errlen);
 }
