@@ -1,7 +1,23 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "tools/atomic_file.h"
 #include "tools/cli.h"
+
+/* Whatever a command printed is flushed and checked: output lost to a full disk or a closed
+ * pipe is a failure, said on standard error, never a silent exit 0. */
+static int finish_standard_output(int status)
+{
+    char message[256];
+    bool failed = rs_check_stream(stdout, "standard output", message, sizeof message) != 0;
+    if (fclose(stdout) != 0 && !failed) {
+        snprintf(message, sizeof message, "standard output: write failed");
+        failed = true;
+    }
+    if (!failed) return status;
+    fprintf(stderr, "rollsim: %s\n", message);
+    return status == RS_EXIT_OK ? RS_EXIT_FAILURE : status;
+}
 
 #ifdef ROLLSIM_WITH_MPI
 #include <mpi.h>
@@ -19,7 +35,8 @@ static int spreads_runs(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-    if (!spreads_runs(argc, argv)) return rs_cli_main(argc, argv, stdout, stderr);
+    if (!spreads_runs(argc, argv))
+        return finish_standard_output(rs_cli_main(argc, argv, stdout, stderr));
     MPI_Init(&argc, &argv);
     int rank = 0;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -28,11 +45,11 @@ int main(int argc, char **argv)
     int status = rs_cli_main(argc, argv, out ? out : stdout, stderr);
     if (out && out != stdout) fclose(out);
     MPI_Finalize();
-    return status;
+    return finish_standard_output(status);
 }
 #else
 int main(int argc, char **argv)
 {
-    return rs_cli_main(argc, argv, stdout, stderr);
+    return finish_standard_output(rs_cli_main(argc, argv, stdout, stderr));
 }
 #endif
