@@ -78,10 +78,51 @@ int rs_batch_check_paths(const rs_batch_def *def, char *err, size_t errlen)
     return 0;
 }
 
-/* This process's jobs, on its threads. */
-static void run_local(const rs_batch_def *def, long first, long count, rs_batch_result *results)
+static bool stop_asked(const rs_batch_def *def)
+{
+    return def->stop && *def->stop;
+}
+
+/* The jobs done so far and how many of them, from the first, have been handed on in order. */
+typedef struct batch_order {
+    unsigned char *done;     /* done[j]: job first + j has its result */
+    long next;               /* jobs 0 .. next - 1 handed to `finished` */
+    int refused;             /* `finished` asked to stop */
+} batch_order;
+
+/* Job j is done: hands on every result that now follows the ones handed on. One thread at a
+ * time (the caller's critical section). */
+static void hand_on_in_order(const rs_batch_def *def, long first, long count,
+                             const rs_batch_result *results, batch_order *order, long j)
+{
+    order->done[j] = 1;
+    while (!order->refused && order->next < count && order->done[order->next]) {
+        if (def->finished &&
+            def->finished(def->finished_data, first + order->next, &results[order->next]) != 0) {
+#pragma omp atomic write
+            order->refused = 1;
+            break;
+        }
+        order->next++;
+    }
+}
+
+/* This process's jobs, on its threads; how many, from the first, are done. `hand_on`: give them
+ * to def->finished as they complete (not under MPI, which hands on after the gather). */
+static long run_local(const rs_batch_def *def, long first, long count, rs_batch_result *results,
+                      bool hand_on)
 {
     long done = 0;
+    batch_order order = {calloc((size_t)count + 1, 1), 0, 0};
+    if (!order.done) {   /* no memory for the order: every job fails alike, in order */
+        for (long j = 0; j < count; j++) {
+            memset(&results[j], 0, sizeof results[j]);
+            snprintf(results[j].error, sizeof results[j].error, "out of memory");
+            if (hand_on && def->finished && def->finished(def->finished_data, first + j, &results[j]) != 0)
+                return j;
+        }
+        return count;
+    }
     int threads = rs_batch_threads(def->threads);
 #pragma omp parallel num_threads(threads)
     {
@@ -91,6 +132,10 @@ static void run_local(const rs_batch_def *def, long first, long count, rs_batch_
         rs_batch_assignments assignments;
 #pragma omp for schedule(dynamic, 1)
         for (long j = 0; j < count; j++) {
+            int refused;
+#pragma omp atomic read
+            refused = order.refused;
+            if (refused || stop_asked(def)) continue;   /* a loop of OpenMP cannot break */
             rs_batch_result *result = &results[j];
             memset(&assignments, 0, sizeof assignments);
             if (!scenario) {
@@ -102,6 +147,11 @@ static void run_local(const rs_batch_def *def, long first, long count, rs_batch_
             } else {
                 run_job(def->source, &assignments, scenario, &run, result);
             }
+#pragma omp critical(rs_batch_order)
+            {
+                if (hand_on) hand_on_in_order(def, first, count, results, &order, j);
+                else order.done[j] = 1;
+            }
             long finished;
 #pragma omp atomic capture
             finished = ++done;
@@ -111,10 +161,24 @@ static void run_local(const rs_batch_def *def, long first, long count, rs_batch_
         rs_run_free(&run);
         free(scenario);
     }
-    if (def->progress) def->progress(def->progress_data, count, count);
+    long in_order = order.next;
+    if (!hand_on)
+        while (in_order < count && order.done[in_order]) in_order++;
+    free(order.done);
+    if (def->progress) def->progress(def->progress_data, in_order, count);
+    return in_order;
 }
 
 #ifdef ROLLSIM_WITH_MPI
+/* After the jobs: the first `done` results to def->finished, in order; how many it took. */
+static long hand_on_all(const rs_batch_def *def, const rs_batch_result *results, long done)
+{
+    for (long j = 0; j < done; j++)
+        if (def->finished && def->finished(def->finished_data, def->first + j, &results[j]) != 0)
+            return j;
+    return done;
+}
+
 /* Under mpirun: the jobs in contiguous blocks, one per process, then every process gets every
  * result (all take the same decisions afterwards, as calibration needs). A job's result does not
  * depend on which process ran it, so the output is the single process's, byte for byte. */
@@ -134,14 +198,32 @@ static long block_start(long count, int rank, int size)
     return (long)((double)count * rank / size);
 }
 
-static bool run_distributed(const rs_batch_def *def, rs_batch_result *results)
+/* The jobs done from the first, over every process: the blocks done whole, and the start of the
+ * first that is not. */
+static long done_over_processes(long count, int size, long mine)
+{
+    long *dones = malloc((size_t)size * sizeof *dones);
+    if (!dones) return 0;
+    MPI_Allgather(&mine, 1, MPI_LONG, dones, 1, MPI_LONG, MPI_COMM_WORLD);
+    long done = 0;
+    for (int r = 0; r < size; r++) {
+        long a = block_start(count, r, size), b = block_start(count, r + 1, size);
+        done = a + dones[r];
+        if (dones[r] < b - a) break;
+    }
+    free(dones);
+    return done;
+}
+
+static bool run_distributed(const rs_batch_def *def, rs_batch_result *results, long *done)
 {
     int rank, size;
     if (!mpi_running(&rank, &size)) return false;
     long lo = block_start(def->count, rank, size), hi = block_start(def->count, rank + 1, size);
     rs_batch_def mine = *def;
     if (rank != 0) mine.progress = NULL;
-    run_local(&mine, def->first + lo, hi - lo, results + lo);
+    long mine_done = run_local(&mine, def->first + lo, hi - lo, results + lo, false);
+    *done = done_over_processes(def->count, size, mine_done);
     int *counts = malloc((size_t)size * sizeof *counts), *offsets = malloc((size_t)size * sizeof *offsets);
     for (int r = 0; r < size; r++) {
         long a = block_start(def->count, r, size), b = block_start(def->count, r + 1, size);
@@ -156,11 +238,13 @@ static bool run_distributed(const rs_batch_def *def, rs_batch_result *results)
 }
 #endif
 
-void rs_batch_run(const rs_batch_def *def, rs_batch_result *results)
+long rs_batch_run(const rs_batch_def *def, rs_batch_result *results)
 {
 #ifdef ROLLSIM_WITH_MPI
-    if ((double)def->count * sizeof *results < (double)INT_MAX && run_distributed(def, results))
-        return;
+    long done;
+    if ((double)def->count * sizeof *results < (double)INT_MAX &&
+        run_distributed(def, results, &done))
+        return hand_on_all(def, results, done);
 #endif
-    run_local(def, def->first, def->count, results);
+    return run_local(def, def->first, def->count, results, true);
 }

@@ -8,6 +8,7 @@
 #ifndef ROLLSIM_SIM_BATCH_H
 #define ROLLSIM_SIM_BATCH_H
 
+#include <signal.h>
 #include <stdbool.h>
 
 #include "sim/rollover.h"
@@ -41,6 +42,11 @@ typedef struct rs_batch_result {
 /* Called now and then from one thread with the number of jobs finished. */
 typedef void (*rs_batch_progress_fn)(void *data, long done, long total);
 
+/* Called with each result once it and every earlier one are done: one at a time, in job order,
+ * whatever the thread count (so what it writes is the same for any). index is the job's. 0, or
+ * -1 to stop the batch (its output failed). */
+typedef int (*rs_batch_finished_fn)(void *data, long index, const rs_batch_result *result);
+
 typedef struct rs_batch_def {
     const rs_scenario_source *source;
     rs_batch_job_fn job;
@@ -49,11 +55,18 @@ typedef struct rs_batch_def {
     int threads;                         /* 0: all cores */
     rs_batch_progress_fn progress;       /* may be NULL */
     void *progress_data;
+    rs_batch_finished_fn finished;       /* may be NULL */
+    void *finished_data;
+    /* May be NULL. Once *stop is non-zero (a signal handler sets it) no job is started; those
+     * running finish. Under MPI the results reach `finished` only once every process is done. */
+    const volatile sig_atomic_t *stop;
 } rs_batch_def;
 
 /* Runs the jobs; results[j] is job first + j. A job that fails (its assignments or scenario are
- * refused, or the run is) is a result with ok false and its reason; the batch goes on. */
-void rs_batch_run(const rs_batch_def *def, rs_batch_result *results);
+ * refused, or the run is) is a result with ok false and its reason; the batch goes on. Returns
+ * how many jobs, from the first, are done (and were given to `finished`): def->count, unless
+ * *stop was set or `finished` refused. */
+long rs_batch_run(const rs_batch_def *def, rs_batch_result *results);
 
 /* One job, as rs_batch_run runs it (for calibration's sequential stage). */
 void rs_batch_run_one(const rs_scenario_source *source, const rs_batch_assignments *assignments,

@@ -199,7 +199,11 @@ void rs_atomic_abandon(rs_atomic_file *file)
 
 int rs_check_stream(FILE *stream, const char *name, char *err, size_t errlen)
 {
+    int earlier = errno;   /* a write that failed before, when the flush has nothing to say */
+    bool failed_before = ferror(stream) != 0;
+    clearerr(stream);      /* so that the flush tries what is left, and says why it fails */
     errno = 0;
-    if (fflush(stream) == 0 && !ferror(stream)) return 0;
-    return rs_error(err, errlen, "%s: write failed: %s", name, strerror(errno ? errno : EIO));
+    if (fflush(stream) == 0 && !failed_before) return 0;
+    int error = errno ? errno : earlier ? earlier : EIO;
+    return rs_error(err, errlen, "%s: write failed: %s", name, strerror(error));
 }

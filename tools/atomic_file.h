@@ -50,7 +50,8 @@ int rs_atomic_keep(rs_atomic_file *file, char *err, size_t errlen);
 void rs_atomic_abandon(rs_atomic_file *file);
 
 /* Flushes and checks a stream that is not a file of ours (standard output): 0, or -1 with err
- * naming it ("standard output") and the OS error. */
+ * naming it ("standard output") and the OS error (the flush's, or else errno as it was: clear
+ * errno before the writes being checked). */
 int rs_check_stream(FILE *stream, const char *name, char *err, size_t errlen);
 
 #endif

@@ -858,8 +858,9 @@ static double calibrate(calibration *cal, int starts, int refine_count, bool qui
         stage_progress progress = {.total = (long)starts * cal->calibration_count};
         rs_progress_init(&progress.bar, err, cal->calibration_count > 1 ? "runs" : "points", quiet);
         for (int t = 0; t < cal->calibration_count; t++) {
-            rs_batch_def def = {cal->tests[t].source, global_job, &box, 0, starts, cal->threads,
-                                stage_progress_update, &progress};
+            rs_batch_def def = {.source = cal->tests[t].source, .job = global_job,
+                                .job_data = &box, .count = starts, .threads = cal->threads,
+                                .progress = stage_progress_update, .progress_data = &progress};
             rs_batch_run(&def, results);
             progress.done_before += starts;
             for (long i = 0; i < starts; i++)
@@ -897,7 +898,8 @@ static double calibrate(calibration *cal, int starts, int refine_count, bool qui
 static int check_free_paths(calibration *cal, const test_case *test, const char *label, FILE *err)
 {
     stage_box probe = {.cal = cal, .boxes = 1, .width = 1.0};
-    rs_batch_def check = {test->source, global_job, &probe, 0, 1, 1, NULL, NULL};
+    rs_batch_def check = {.source = test->source, .job = global_job, .job_data = &probe,
+                          .count = 1, .threads = 1};
     char message[RS_BATCH_ERROR_MAX];
     if (rs_batch_check_paths(&check, message, sizeof message) == 0) return 0;
     fprintf(err, "rollsim calibrate: %s--free %s\n", label,

@@ -7,6 +7,7 @@
 #include "sim/batch.h"
 #include "sim/montecarlo.h"
 #include "tools/batch_output.h"
+#include "tools/batch_stream.h"
 #include "tools/cli.h"
 #include "tools/progress.h"
 
@@ -23,6 +24,8 @@ static const rs_option_spec mc_options[] = {
     {"threads", RS_OPTION_INTEGER, RS_DIM_NONE, "threads (default: all cores)"},
     {"json", RS_OPTION_FLAG, RS_DIM_NONE, "print the summary as JSON"},
     {"quiet", RS_OPTION_FLAG, RS_DIM_NONE, "no progress bar"},
+    {"resume", RS_OPTION_FLAG, RS_DIM_NONE,
+     "continue the interrupted run whose finished rows are in FILE.csv.partial"},
 };
 enum { MC_OPTION_COUNT = sizeof mc_options / sizeof mc_options[0] };
 
@@ -38,7 +41,17 @@ void rs_help_montecarlo(FILE *out)
             "rate, and the inputs most correlated (Spearman) with each outcome. Sample i is the\n"
             "same for any N, thread count or process count (sim/montecarlo.h gives the seeding).\n"
             "A sample that fails (an impossible sampled geometry, say) is a failed row with its\n"
-            "reason; the run goes on.\n\n");
+            "reason; the run goes on.\n\n"
+            "With --out, rows are written as they finish, in sample order, to FILE.csv.partial,\n"
+            "renamed to FILE.csv when every sample is done: FILE.csv is whole or as it was. On\n"
+            "Ctrl-C (SIGINT) or SIGTERM the running samples finish, no new one starts, the\n"
+            "finished rows stay in FILE.csv.partial, and rollsim says how many and exits 130\n"
+            "(143 for SIGTERM). The same command with --resume checks that FILE.csv.partial's\n"
+            "header and rows are this run's (same keys, seed and distributions), keeps them,\n"
+            "runs the other samples and gives the FILE.csv an uninterrupted run would, byte for\n"
+            "byte (give it the same --set values: they are not in the file). The summary of a\n"
+            "resumed run is computed from the kept rows as the file has them (6 decimals), so\n"
+            "its last digits may differ. Without a FILE.csv.partial, --resume runs them all.\n\n");
     rs_option_value values[MC_OPTION_COUNT];
     rs_option_set set = {"montecarlo", mc_options, MC_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
@@ -112,8 +125,10 @@ static int read_inputs(const rs_option_set *set, mc_inputs *in, FILE *err)
     return 0;
 }
 
-static void write_csv(FILE *out, const mc_inputs *in, long n, const rs_batch_result *results)
+/* The CSV: the sample, its inputs in the units typed, then the outcome columns. */
+static void write_header(FILE *out, const void *data)
 {
+    const mc_inputs *in = data;
     fprintf(out, "sample");
     for (int k = 0; k < in->count; k++) {
         if (in->unit[k][0]) fprintf(out, ",%s[%s]", in->key[k], in->unit[k]);
@@ -121,13 +136,14 @@ static void write_csv(FILE *out, const mc_inputs *in, long n, const rs_batch_res
     }
     rs_write_outcome_header(out);
     fprintf(out, "\n");
-    for (long i = 0; i < n; i++) {
-        fprintf(out, "%ld", i);
-        for (int k = 0; k < in->count; k++)
-            fprintf(out, ",%.17g", in_unit(in, k, rs_sample(&in->dist[k], in->seed, i, k)));
-        rs_write_outcome_row(out, &results[i]);
-        fprintf(out, "\n");
-    }
+}
+
+static void write_inputs(FILE *out, const void *data, long sample)
+{
+    const mc_inputs *in = data;
+    fprintf(out, "%ld", sample);
+    for (int k = 0; k < in->count; k++)
+        fprintf(out, ",%.17g", in_unit(in, k, rs_sample(&in->dist[k], in->seed, sample, k)));
 }
 
 /* ---- the summary -------------------------------------------------------------------------- */
@@ -297,7 +313,8 @@ int rs_cmd_montecarlo(int argc, char **argv, FILE *out, FILE *err)
     if (status == RS_EXIT_OK && rs_load_scenario_source(&set, &source, err) != 0)
         status = RS_EXIT_FAILURE;
     if (status == RS_EXIT_OK) {   /* a misspelt --vary key fails every sample alike: say so now */
-        rs_batch_def check = {source, mc_job, in, 0, samples, 1, NULL, NULL};
+        rs_batch_def check = {.source = source, .job = mc_job, .job_data = in, .count = samples,
+                              .threads = 1};
         char message[RS_BATCH_ERROR_MAX];
         if (rs_batch_check_paths(&check, message, sizeof message) != 0) {
             fprintf(err, "rollsim montecarlo: --vary %s\n",
@@ -309,24 +326,28 @@ int rs_cmd_montecarlo(int argc, char **argv, FILE *out, FILE *err)
         fprintf(err, "rollsim montecarlo: out of memory for %ld samples\n", samples);
         status = RS_EXIT_FAILURE;
     }
+    const char *path = rs_option_is_set(&set, "out") ? rs_option(&set, "out")->text : NULL;
+    bool resume = rs_option_is_set(&set, "resume");
+    if (status == RS_EXIT_OK && resume && !path) {
+        fprintf(err, "rollsim montecarlo: --resume continues the file of --out: give --out "
+                     "FILE.csv\n");
+        status = RS_EXIT_USAGE;
+    }
+    rs_batch_table table = {write_header, write_inputs, in, samples};
+    rs_batch_stream stream;
+    if (status == RS_EXIT_OK && rs_batch_stream_open(&stream, &table, "montecarlo", path, resume,
+                                                     rs_cli_primary(), NULL, results, err) != 0)
+        status = RS_EXIT_FAILURE;
     if (status == RS_EXIT_OK) {
         rs_sim_init();
         rs_progress progress;
         rs_progress_init(&progress, err, "samples", rs_option_is_set(&set, "quiet"));
-        rs_batch_def def = {source, mc_job, in, 0, samples, threads, rs_progress_update, &progress};
-        rs_batch_run(&def, results);
+        rs_batch_def def = {.source = source, .job = mc_job, .job_data = in, .threads = threads,
+                            .progress = rs_progress_update, .progress_data = &progress};
+        status = rs_batch_stream_run(&stream, &def, results, err);
         rs_progress_finish(&progress);
-        const char *path = rs_option_is_set(&set, "out") ? rs_option(&set, "out")->text : NULL;
-        if (path && rs_cli_primary()) {
-            FILE *csv = fopen(path, "w");
-            if (!csv) {
-                fprintf(err, "rollsim montecarlo: --out %s: cannot write\n", path);
-                status = RS_EXIT_FAILURE;
-            } else {
-                write_csv(csv, in, samples, results);
-                if (fclose(csv) != 0) status = RS_EXIT_FAILURE;
-            }
-        }
+    }
+    if (status == RS_EXIT_OK) {
         mc_summary summary;
         if (status == RS_EXIT_OK && summarise(in, samples, results, &summary) == 0) {
             if (rs_option_is_set(&set, "json")) {

@@ -4,6 +4,7 @@
 
 #include "sim/batch.h"
 #include "tools/batch_output.h"
+#include "tools/batch_stream.h"
 #include "tools/cli.h"
 #include "tools/progress.h"
 #include "tools/sweep_file.h"
@@ -18,6 +19,8 @@ static const rs_option_spec sweep_options[] = {
     {"out", RS_OPTION_TEXT, RS_DIM_NONE, "write the CSV here (default: standard output)"},
     {"threads", RS_OPTION_INTEGER, RS_DIM_NONE, "threads (default: all cores)"},
     {"quiet", RS_OPTION_FLAG, RS_DIM_NONE, "no progress bar"},
+    {"resume", RS_OPTION_FLAG, RS_DIM_NONE,
+     "continue the interrupted sweep whose finished rows are in FILE.csv.partial"},
 };
 enum { SWEEP_OPTION_COUNT = sizeof sweep_options / sizeof sweep_options[0] };
 
@@ -40,7 +43,16 @@ void rs_help_sweep(FILE *out)
             "  set: {KEY: VALUE, ...}  each a --set (optional)\n"
             "  out: FILE.csv           --out (optional; relative to the current directory)\n"
             "  threads: N              --threads (optional)\n"
-            "Options on the command line are added (--vary, --set) or win (--out, --threads).\n\n");
+            "Options on the command line are added (--vary, --set) or win (--out, --threads).\n\n"
+            "Rows are written as they finish, in order (a row once every earlier one is done),\n"
+            "to FILE.csv.partial, renamed to FILE.csv when the sweep is complete: FILE.csv is\n"
+            "whole or as it was. A failed run is a failed row; the sweep goes on. On Ctrl-C\n"
+            "(SIGINT) or SIGTERM the running runs finish, no new one starts, the finished rows\n"
+            "stay in FILE.csv.partial, and rollsim says how many and exits 130 (143 for\n"
+            "SIGTERM). The same command with --resume checks that FILE.csv.partial's header and\n"
+            "rows are this sweep's, keeps them, runs the rest and gives the FILE.csv an\n"
+            "uninterrupted sweep would, byte for byte (give it the same --set values: they are\n"
+            "not in the file). Without a FILE.csv.partial, --resume runs the whole sweep.\n\n");
     rs_option_value values[SWEEP_OPTION_COUNT];
     rs_option_set set = {"sweep", sweep_options, SWEEP_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
@@ -101,8 +113,10 @@ static int read_grid(const rs_option_set *set, sweep_grid *g, FILE *err)
     return 0;
 }
 
-static void write_csv(FILE *out, const sweep_grid *g, const rs_batch_result *results)
+/* The CSV: the varied keys with their units, then the outcome columns; a row per run. */
+static void write_header(FILE *out, const void *data)
 {
+    const sweep_grid *g = data;
     for (int v = 0; v < g->count; v++) {
         fprintf(out, v ? "," : "");
         if (g->vary[v].unit[0]) fprintf(out, "%s[%s]", g->vary[v].key, g->vary[v].unit);
@@ -110,14 +124,15 @@ static void write_csv(FILE *out, const sweep_grid *g, const rs_batch_result *res
     }
     rs_write_outcome_header(out);
     fprintf(out, "\n");
-    for (long i = 0; i < g->runs; i++) {
-        int at[MAX_VARIES];
-        grid_indices(g, i, at);
-        for (int v = 0; v < g->count; v++)
-            fprintf(out, v ? ",%.12g" : "%.12g", g->vary[v].values[at[v]]);
-        rs_write_outcome_row(out, &results[i]);
-        fprintf(out, "\n");
-    }
+}
+
+static void write_inputs(FILE *out, const void *data, long row)
+{
+    const sweep_grid *g = data;
+    int at[MAX_VARIES];
+    grid_indices(g, row, at);
+    for (int v = 0; v < g->count; v++)
+        fprintf(out, v ? ",%.12g" : "%.12g", g->vary[v].values[at[v]]);
 }
 
 /* For one --vary: the stretches of values with the same quarter-turns. Otherwise: how many runs
@@ -178,7 +193,8 @@ static int sweep(rs_option_set *options, FILE *out, FILE *err)
     rs_batch_result *results = NULL;
     if (rs_load_scenario_source(&set, &source, err) != 0) status = RS_EXIT_FAILURE;
     if (status == RS_EXIT_OK) {   /* a misspelt --vary key fails every run alike: say so now */
-        rs_batch_def check = {source, sweep_job, &grid, 0, grid.runs, 1, NULL, NULL};
+        rs_batch_def check = {.source = source, .job = sweep_job, .job_data = &grid,
+                              .count = grid.runs, .threads = 1};
         char message[RS_BATCH_ERROR_MAX];
         if (rs_batch_check_paths(&check, message, sizeof message) != 0) {
             fprintf(err, "rollsim sweep: --vary %s\n",
@@ -191,30 +207,32 @@ static int sweep(rs_option_set *options, FILE *out, FILE *err)
         status = RS_EXIT_FAILURE;
     }
     const char *path = rs_option_is_set(&set, "out") ? rs_option(&set, "out")->text : NULL;
-    FILE *csv = out;
-    if (!rs_cli_primary()) path = "/dev/null";   /* the first process writes the file */
-    if (status == RS_EXIT_OK && path && !(csv = fopen(path, "w"))) {
-        fprintf(err, "rollsim sweep: --out %s: cannot write\n", path);
-        status = RS_EXIT_FAILURE;
+    bool resume = rs_option_is_set(&set, "resume");
+    if (status == RS_EXIT_OK && resume && !path) {
+        fprintf(err, "rollsim sweep: --resume continues the file of --out: give --out FILE.csv\n");
+        status = RS_EXIT_USAGE;
     }
+    rs_batch_table table = {write_header, write_inputs, &grid, grid.runs};
+    rs_batch_stream stream;
+    if (status == RS_EXIT_OK && rs_batch_stream_open(&stream, &table, "sweep", path, resume,
+                                                     rs_cli_primary(), out, results, err) != 0)
+        status = RS_EXIT_FAILURE;
     if (status == RS_EXIT_OK) {
         rs_sim_init();
         rs_progress progress;
         rs_progress_init(&progress, err, "runs", rs_option_is_set(&set, "quiet"));
-        rs_batch_def def = {source, sweep_job, &grid, 0, grid.runs, threads,
-                            rs_progress_update, &progress};
-        rs_batch_run(&def, results);
+        rs_batch_def def = {.source = source, .job = sweep_job, .job_data = &grid,
+                            .threads = threads, .progress = rs_progress_update,
+                            .progress_data = &progress};
+        status = rs_batch_stream_run(&stream, &def, results, err);
         rs_progress_finish(&progress);
-        write_csv(csv, &grid, results);
+    }
+    if (status == RS_EXIT_OK) {
         print_digest(path ? out : err, &grid, results);
         long ok = 0;
         for (long i = 0; i < grid.runs; i++) ok += results[i].ok;
         if (ok == 0) {   /* nothing came of it: the rows say why, the status says it failed */
             fprintf(err, "rollsim sweep: every one of the %ld runs failed\n", grid.runs);
-            status = RS_EXIT_FAILURE;
-        }
-        if (path && fclose(csv) != 0) {
-            fprintf(err, "rollsim sweep: --out %s: write failed\n", path);
             status = RS_EXIT_FAILURE;
         }
     }
