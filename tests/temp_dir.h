@@ -36,6 +36,13 @@ static inline int remove_temp_dir(void **state)
 {
     temp_dir *dir = *state;
     for (int i = 0; i < dir->count; i++) unlink(dir->files[i]);
+    /* What rollsim keeps in a run directory (tools/run_dir.h), when the directory was one. */
+    static const char *const run_dir_files[] = {".rollsim.lock", ".rollsim-manifest"};
+    for (size_t i = 0; i < sizeof run_dir_files / sizeof *run_dir_files; i++) {
+        char path[sizeof dir->path + 32];
+        snprintf(path, sizeof path, "%s/%s", dir->path, run_dir_files[i]);
+        unlink(path);
+    }
     int status = rmdir(dir->path);
     free(dir);
     return status;
