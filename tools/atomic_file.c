@@ -133,13 +133,23 @@ int rs_atomic_open_partial(rs_atomic_file *file, const char *path, bool keep, ch
     return 0;
 }
 
+/* Flushes the stream: 0, or the OS error of this flush or of a write that failed before it. */
+static int flush_error(FILE *stream)
+{
+    int earlier = errno;   /* a write that failed before, when the flush has nothing to say */
+    bool failed_before = ferror(stream) != 0;
+    clearerr(stream);      /* so that the flush tries what is left, and says why it fails */
+    errno = 0;
+    if (fflush(stream) == 0 && !failed_before) return 0;
+    return errno ? errno : earlier ? earlier : EIO;
+}
+
 /* Flushes and closes the stream, and puts the temporary file's bytes on the disk. */
 static int finish_writing(rs_atomic_file *file, char *err, size_t errlen)
 {
     int error = 0;
     if (file->stream) {
-        errno = 0;
-        if (fflush(file->stream) != 0 || ferror(file->stream)) error = errno ? errno : EIO;
+        error = flush_error(file->stream);
         if (!error && file->temp_path[0] && fsync(fileno(file->stream)) != 0) error = errno;
         if (fclose(file->stream) != 0 && !error) error = errno ? errno : EIO;
         file->stream = NULL;
@@ -199,11 +209,6 @@ void rs_atomic_abandon(rs_atomic_file *file)
 
 int rs_check_stream(FILE *stream, const char *name, char *err, size_t errlen)
 {
-    int earlier = errno;   /* a write that failed before, when the flush has nothing to say */
-    bool failed_before = ferror(stream) != 0;
-    clearerr(stream);      /* so that the flush tries what is left, and says why it fails */
-    errno = 0;
-    if (fflush(stream) == 0 && !failed_before) return 0;
-    int error = errno ? errno : earlier ? earlier : EIO;
-    return rs_error(err, errlen, "%s: write failed: %s", name, strerror(error));
+    int error = flush_error(stream);
+    return error ? rs_error(err, errlen, "%s: write failed: %s", name, strerror(error)) : 0;
 }

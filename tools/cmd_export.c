@@ -13,6 +13,7 @@
 #include "tools/atomic_file.h"
 #include "tools/cli.h"
 #include "tools/gltf.h"
+#include "tools/run_dir.h"
 #include "tools/run_output.h"
 
 #define DEG (180.0 / M_PI)
@@ -759,7 +760,15 @@ int rs_cmd_export(int argc, char **argv, FILE *out, FILE *err)
     char default_file[4200];
     snprintf(default_file, sizeof default_file, "%s/%s", dir,
              format == FORMAT_GLTF ? "rollover.glb" : "animation.csv");
+    /* Written into the run directory, the animation is the run's: locked while written, and in
+     * its manifest, so that the next run there removes it. */
+    rs_run_dir run_dir;
+    bool into_run_dir = !file;
     if (!file) file = default_file;
+    if (into_run_dir && rs_run_dir_open(&run_dir, dir, "export", err) != 0) {
+        trajectory_free(&t);
+        return RS_EXIT_FAILURE;
+    }
     double span = t.time[t.count - 1] - t.time[0];
 
     int status = RS_EXIT_OK;
@@ -796,6 +805,10 @@ int rs_cmd_export(int argc, char **argv, FILE *out, FILE *err)
         cJSON_Delete(summary);
     }
     if (status != RS_EXIT_OK && message[0]) fprintf(err, "rollsim export: %s\n", message);
+    if (into_run_dir) {
+        if (status == RS_EXIT_OK) rs_run_dir_wrote(&run_dir, file);
+        if (rs_run_dir_close(&run_dir, false, "export", err) != 0) status = RS_EXIT_FAILURE;
+    }
     trajectory_free(&t);
     return status;
 }
