@@ -7,6 +7,7 @@
 #include "tests/cli_run.h"
 
 #include <dirent.h>
+#include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <stdbool.h>
@@ -410,7 +411,8 @@ static void test_montecarlo_out_that_cannot_be_written_is_named(void **state)
     cli_run proc = run_cli((const char *const[]){"montecarlo", SCENARIO, "--samples", "3",
         "--vary", "launch.speed=normal(31mph,0.5mph)", "--quiet", "--out", "/proc/version", NULL});
     assert_int_not_equal(proc.status, RS_EXIT_OK);
-    assert_contains(proc.err, "/proc/version: cannot write: ");
+    assert_contains(proc.err, "/proc/version: cannot write");
+    assert_contains(proc.err, strerror(ENOENT));
     free_run(&proc);
 }
 

@@ -102,17 +102,19 @@ int rs_atomic_open_path(rs_atomic_file *file, const char *path, char *err, size_
 int rs_atomic_open_partial(rs_atomic_file *file, const char *path, bool keep, char *err,
                            size_t errlen)
 {
-    if (rs_atomic_open(file, path, err, errlen) != 0) return -1;
-    if (!file->temp_path[0]) return 0;   /* a device: written in place, nothing to keep */
-    unlink(file->temp_path);             /* the unique name is not wanted: PATH.partial is */
-    fclose(file->stream);
-    file->stream = NULL;
+    if (start(file, path, err, errlen) != 0) return -1;
+    if (is_special_file(path)) {   /* a device: written in place, nothing to keep */
+        file->stream = fopen(path, "w");
+        if (!file->stream)
+            return rs_error(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+        return 0;
+    }
     snprintf(file->temp_path, sizeof file->temp_path, "%s.partial", path);
     int fd = open(file->temp_path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
     if (fd < 0) {
         int error = errno;
         file->temp_path[0] = '\0';
-        return rs_error(err, errlen, "%s: cannot write its partial file %s.partial: %s", path,
+        return rs_error(err, errlen, "%s: cannot write (its partial file %s.partial): %s", path,
                         path, strerror(error));
     }
     const char *failed = NULL;
@@ -127,7 +129,7 @@ int rs_atomic_open_partial(rs_atomic_file *file, const char *path, bool keep, ch
     if (failed) {
         close(fd);
         file->temp_path[0] = '\0';   /* not ours to remove: it may be another's */
-        return rs_error(err, errlen, "%s: cannot write its partial file %s.partial: %s", path,
+        return rs_error(err, errlen, "%s: cannot write (its partial file %s.partial): %s", path,
                         path, failed);
     }
     return 0;
