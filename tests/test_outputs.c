@@ -26,6 +26,14 @@
 
 #define SCENARIO ROLLSIM_CONFIGS "/scenarios/j2114-ford-suv.yaml"
 
+/* Fontconfig (under PLplot's cairo, for run --plot) keeps its caches to the end of the process;
+ * not a leak of rollsim's (as in tests/test_plot.c). Read by LeakSanitizer in the sanitizer build. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libfontconfig.so\n";
+}
+
 /* ---- a scratch directory, removed with everything in it ---------------------------------- */
 
 static int make_scratch(void **state)
