@@ -10,8 +10,10 @@
 #include "sim/error.h"
 #include "sim/scenario.h"
 #include "sim/vec3.h"
+#include "tools/atomic_file.h"
 #include "tools/cli.h"
 #include "tools/gltf.h"
+#include "tools/run_dir.h"
 #include "tools/run_output.h"
 
 #define DEG (180.0 / M_PI)
@@ -655,8 +657,9 @@ static double unwrap(double a, double previous)
 static int write_csv_anim(const char *path, const trajectory *t, rs_unit_system units, char *err,
                           size_t errlen)
 {
-    FILE *f = fopen(path, "w");
-    if (!f) return rs_error(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+    rs_atomic_file file;
+    if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
+    FILE *f = file.stream;
     bool feet = units == RS_UNITS_US;
     fprintf(f, "# rollsim csv-anim: Time [s]; X, Y, Z [%s]: the CG in the world frame (x along the "
                "travel, y left, z up); Roll, Pitch, Yaw [deg]: intrinsic z-y-x Euler angles (yaw "
@@ -677,9 +680,7 @@ static int write_csv_anim(const char *path, const trajectory *t, rs_unit_system 
         fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f\n", t->time[i], p[0] * scale, p[1] * scale,
                 p[2] * scale, roll * DEG, pitch * DEG, yaw * DEG);
     }
-    bool failed = ferror(f) != 0;
-    if (fclose(f) != 0) failed = true;
-    return failed ? rs_error(err, errlen, "%s: write failed", path) : 0;
+    return rs_atomic_commit(&file, err, errlen);
 }
 
 /* ---- the command ----------------------------------------------------------------------------- */
@@ -759,7 +760,15 @@ int rs_cmd_export(int argc, char **argv, FILE *out, FILE *err)
     char default_file[4200];
     snprintf(default_file, sizeof default_file, "%s/%s", dir,
              format == FORMAT_GLTF ? "rollover.glb" : "animation.csv");
+    /* Written into the run directory, the animation is the run's: locked while written, and in
+     * its manifest, so that the next run there removes it. */
+    rs_run_dir run_dir;
+    bool into_run_dir = !file;
     if (!file) file = default_file;
+    if (into_run_dir && rs_run_dir_open(&run_dir, dir, "export", err) != 0) {
+        trajectory_free(&t);
+        return RS_EXIT_FAILURE;
+    }
     double span = t.time[t.count - 1] - t.time[0];
 
     int status = RS_EXIT_OK;
@@ -796,6 +805,10 @@ int rs_cmd_export(int argc, char **argv, FILE *out, FILE *err)
         cJSON_Delete(summary);
     }
     if (status != RS_EXIT_OK && message[0]) fprintf(err, "rollsim export: %s\n", message);
+    if (into_run_dir) {
+        if (status == RS_EXIT_OK) rs_run_dir_wrote(&run_dir, file);
+        if (rs_run_dir_close(&run_dir, false, "export", err) != 0) status = RS_EXIT_FAILURE;
+    }
     trajectory_free(&t);
     return status;
 }
