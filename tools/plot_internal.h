@@ -122,8 +122,17 @@ void rs_plot_run_free(rs_plot_run *run);
  * same time takes its neighbour's value). */
 void rs_plot_vertical_force(const rs_plot_sample *samples, int n, double g, double *out);
 
-/* The three pictures of a run: histories, filmstrip (needs run->geometry) and distance. */
+/* The pictures of a run: histories, filmstrip (needs run->geometry), distance, and the plan
+ * view (plan.svg, whatever the formats: it is drawn as SVG directly). */
 int rs_plot_run_pictures(const rs_plot_run *run, const rs_plot_settings *settings, FILE *err);
+
+/* The plan view (tools/plan_view.c): the CG path seen from above, the vehicle's outline at
+ * release, each impact and rest (with run->geometry), the ground pieces and zones, the travel
+ * and roll distances, in `units`. document: a standalone SVG file (with the XML declaration);
+ * false: an <svg> element to inline in HTML. 0, or -1 when writing out failed. */
+int rs_plan_view_svg(FILE *out, const rs_plot_run *run, rs_unit_system units, bool document);
+/* Writes settings->out_dir/PREFIXplan.svg. 0, or -1 with the reason printed to err. */
+int rs_plot_plan(const rs_plot_run *run, const rs_plot_settings *settings, FILE *err);
 
 /* ---- sweep and Monte Carlo CSVs ---------------------------------------------------------- */
 

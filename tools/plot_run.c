@@ -820,6 +820,7 @@ int rs_plot_run_pictures(const rs_plot_run *run, const rs_plot_settings *s, FILE
         }
     }
     if (status == 0) status = rs_plot_figure(s, "distance", 1200, 900, draw_distance, &v, err);
+    if (status == 0) status = rs_plot_plan(run, s, err);
     free_view(&v);
     return status;
 }
