@@ -728,6 +728,59 @@ static void check_vehicle_name(const cJSON *summary, const scene *s, const char 
                 dir, name->valuestring, s->source, s->vehicle.name);
 }
 
+/* The glTF of the run in dir into file: its vehicle and ground from the options or summary.json.
+ * out: the "wrote" lines (NULL: silent). An exit status; errors printed to err. */
+static int export_gltf(const char *dir, const rs_option_set *set, const trajectory *t,
+                       const char *file, FILE *out, FILE *err)
+{
+    cJSON *summary = read_summary(dir);
+    scene *s = calloc(1, sizeof *s);
+    char message[8600];
+    int status = RS_EXIT_OK;
+    if (!s) {
+        fprintf(err, "rollsim export: out of memory\n");
+        status = RS_EXIT_FAILURE;
+    } else if (load_scene(dir, set, summary, s, err) != 0) {
+        status = RS_EXIT_FAILURE;
+    } else {
+        check_vehicle_name(summary, s, dir, err);
+        const cJSON *name = cJSON_GetObjectItemCaseSensitive(summary, "scenario");
+        const char *title = cJSON_IsString(name) ? name->valuestring : s->vehicle.name;
+        int moved = 0;
+        double span = t->time[t->count - 1] - t->time[0];
+        if (write_gltf(file, t, s, title, &moved, message, sizeof message) != 0) {
+            fprintf(err, "rollsim export: %s\n", message);
+            status = RS_EXIT_FAILURE;
+        } else if (out) {
+            fprintf(out, "wrote %s: glTF 2.0 binary, %d parts and the ground, animation of %d "
+                    "samples over %.3f s\n", file, s->vehicle.part_count, t->count, span);
+            if (moved > 0)
+                fprintf(out, "  %d repeated sample times moved up by one float step (glTF "
+                        "animation times increase strictly)\n", moved);
+        }
+    }
+    free(s);
+    cJSON_Delete(summary);
+    return status;
+}
+
+int rs_export_run_gltf(const char *dir, const char *file, FILE *err)
+{
+    rs_option_value values[EXPORT_OPTION_COUNT];
+    rs_option_set set = {"export", export_options, EXPORT_OPTION_COUNT, values, {0}, 0};
+    if (rs_parse_options(&set, 0, NULL, err) != 0) return RS_EXIT_USAGE;
+    char path[4200], message[8600];
+    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    trajectory t;
+    if (read_trajectory(path, &t, message, sizeof message) != 0) {
+        fprintf(err, "rollsim export: %s\n", message);
+        return RS_EXIT_FAILURE;
+    }
+    int status = export_gltf(dir, &set, &t, file, NULL, err);
+    trajectory_free(&t);
+    return status;
+}
+
 int rs_cmd_export(int argc, char **argv, FILE *out, FILE *err)
 {
     rs_option_value values[EXPORT_OPTION_COUNT];
@@ -769,31 +822,8 @@ int rs_cmd_export(int argc, char **argv, FILE *out, FILE *err)
             fprintf(out, "wrote %s: %d samples over %.3f s (Time,X,Y,Z,Roll,Pitch,Yaw; %s, deg, "
                     "intrinsic z-y-x)\n", file, t.count, span, units == RS_UNITS_US ? "ft" : "m");
     } else {
-        cJSON *summary = read_summary(dir);
-        scene *s = calloc(1, sizeof *s);
-        if (!s) {
-            snprintf(message, sizeof message, "out of memory");
-            status = RS_EXIT_FAILURE;
-        } else if (load_scene(dir, &set, summary, s, err) != 0) {
-            status = RS_EXIT_FAILURE;
-            message[0] = '\0';
-        } else {
-            check_vehicle_name(summary, s, dir, err);
-            const cJSON *name = cJSON_GetObjectItemCaseSensitive(summary, "scenario");
-            const char *title = cJSON_IsString(name) ? name->valuestring : s->vehicle.name;
-            int moved = 0;
-            if (write_gltf(file, &t, s, title, &moved, message, sizeof message) != 0) {
-                status = RS_EXIT_FAILURE;
-            } else {
-                fprintf(out, "wrote %s: glTF 2.0 binary, %d parts and the ground, animation of %d "
-                        "samples over %.3f s\n", file, s->vehicle.part_count, t.count, span);
-                if (moved > 0)
-                    fprintf(out, "  %d repeated sample times moved up by one float step (glTF "
-                            "animation times increase strictly)\n", moved);
-            }
-        }
-        free(s);
-        cJSON_Delete(summary);
+        status = export_gltf(dir, &set, &t, file, out, err);
+        message[0] = '\0';
     }
     if (status != RS_EXIT_OK && message[0]) fprintf(err, "rollsim export: %s\n", message);
     trajectory_free(&t);
