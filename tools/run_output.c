@@ -92,6 +92,7 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
     const rs_outcome *o = &run->outcome;
     const double g = RS_STANDARD_GRAVITY;
     cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "rollsim_version", ROLLSIM_VERSION);
     cJSON_AddStringToObject(j, "scenario", sc->name);
     cJSON_AddStringToObject(j, "vehicle", sc->vehicle.name);
     /* The scenario file, absolute when it can be resolved, and the run's --set overrides in
