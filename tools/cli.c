@@ -21,6 +21,8 @@ static const subcommand subcommands[] = {
      rs_help_bench},
     {"export", "a run's trajectory as a glTF 2.0 animation (.glb) or an animation CSV",
      rs_cmd_export, rs_help_export},
+    {"report", "one self-contained HTML page of a run: outcome, impacts, figures, 3-D view",
+     rs_cmd_report, rs_help_report},
     {"plot", "pictures of a run directory, a sweep CSV or a Monte Carlo CSV (PNG, SVG, PDF)",
      rs_cmd_plot, rs_help_plot},
     {"impact", "one vehicle-to-ground impact by the SAE 2008-01-0178 planar model",

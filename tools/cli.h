@@ -41,6 +41,18 @@ int rs_cmd_export(int argc, char **argv, FILE *out, FILE *err);
 void rs_help_export(FILE *out);
 int rs_cmd_plot(int argc, char **argv, FILE *out, FILE *err);
 void rs_help_plot(FILE *out);
+int rs_cmd_report(int argc, char **argv, FILE *out, FILE *err);
+void rs_help_report(FILE *out);
+
+/* What 'rollsim export DIR --out FILE' writes (the glTF of the run directory dir, its vehicle and
+ * ground from summary.json), silently: an exit status, errors printed to err. */
+int rs_export_run_gltf(const char *dir, const char *file, FILE *err);
+
+/* The report page of run directory dir into file (NULL: dir/report.html), and with pdf its
+ * print (FILE.pdf) by headless chromium; "wrote" lines to out (may be NULL). An exit status;
+ * on failure nothing is left behind and err says why. */
+int rs_report_run_dir(const char *dir, const char *file, rs_unit_system units, bool pdf,
+                      FILE *out, FILE *err);
 
 struct rs_scenario;
 struct rs_scenario_source;

@@ -18,6 +18,8 @@ static const rs_option_spec run_options[] = {
     {"json", RS_OPTION_FLAG, RS_DIM_NONE, "print summary.json to standard output"},
     {"plot", RS_OPTION_FLAG, RS_DIM_NONE,
      "with --out: also draw the pictures of 'rollsim plot DIR' (PNG) into DIR"},
+    {"report", RS_OPTION_FLAG, RS_DIM_NONE,
+     "with --out: also write DIR/report.html, as 'rollsim report DIR' does"},
 };
 enum { RUN_OPTION_COUNT = sizeof run_options / sizeof run_options[0] };
 
@@ -25,7 +27,7 @@ void rs_help_run(FILE *out)
 {
     fprintf(out,
             "usage: rollsim run SCENARIO.yaml [--out DIR] [--set KEY=VALUE ...] [--units si|us]\n"
-            "                   [--json] [--plot]\n\n"
+            "                   [--json] [--plot] [--report]\n\n"
             "Simulates a rollover from its launch (a SAE J2114 dolly, or an initial state) to rest\n"
             "as a chain of ground impacts, each resolved by the planar impact model of SAE\n"
             "2008-01-0178. Prints the impact table and the outcome: quarter-turns, rest\n"
@@ -123,6 +125,10 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
         fprintf(err, "rollsim run: --plot draws into the --out directory: give --out DIR\n");
         return RS_EXIT_USAGE;
     }
+    if (rs_option_is_set(&set, "report") && !rs_option_is_set(&set, "out")) {
+        fprintf(err, "rollsim run: --report writes into the --out directory: give --out DIR\n");
+        return RS_EXIT_USAGE;
+    }
     rs_scenario *scenario;
     if (rs_load_scenario_option(&set, &scenario, err) != 0) return RS_EXIT_FAILURE;
     const char *dir = rs_option_is_set(&set, "out") ? rs_option(&set, "out")->text : NULL;
@@ -145,6 +151,9 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
         if (dir && write_outputs(dir, scenario, &run, units, summary, err) != 0)
             status = RS_EXIT_FAILURE;
         else if (rs_option_is_set(&set, "plot") && rs_plot_run_dir(dir, scenario, units, err) != 0)
+            status = RS_EXIT_FAILURE;
+        else if (rs_option_is_set(&set, "report") &&
+                 rs_report_run_dir(dir, NULL, units, false, NULL, err) != RS_EXIT_OK)
             status = RS_EXIT_FAILURE;
         else if (rs_option_is_set(&set, "json")) {
             char *text = cJSON_Print(summary);
