@@ -253,7 +253,10 @@ static void test_plot_run_directory_writes_three_pngs(void **state)
     assert_png(join(dir, "distance.png", path, sizeof path), 1200, 900);
     assert_contains(run.out, path);
     assert_int_equal(count_files(dir, "png"), 3);
-    assert_int_equal(count_files(dir, "svg"), 0);
+    /* The plan view is SVG whatever the format (tools/plan_view.c); tests/test_report.c reads it. */
+    assert_true(access(join(dir, "plan.svg", path, sizeof path), R_OK) == 0);
+    assert_contains(run.out, path);
+    assert_int_equal(count_files(dir, "svg"), 1);
     free_run(&run);
 }
 
