@@ -170,9 +170,10 @@ static void put_head(FILE *out, const rs_report_inputs *in)
           "table.impacts td.text,table.impacts th.text{text-align:left}\n"
           ".warning{border:3px solid #c81e1e;background:#fde8e8;color:#7a0000;padding:0.6em 1em;"
           "font-weight:bold;margin:1em 0}\n"
-          ".note{color:#555;font-size:0.9em}\n"
+          ".note{color:#555;font-size:0.9em}.wide{overflow-x:auto}\n"
           "figure{margin:1em 0;page-break-inside:avoid}figure svg{width:100%;height:auto;"
           "max-width:1100px;display:block;border:1px solid #ddd}\n"
+          "figure svg.plan-view{width:auto;max-width:100%;max-height:85vh}\n"
           "figcaption{color:#333;font-size:0.9em;margin-top:0.3em}\n"
           "#rollover-canvas{width:100%;max-width:960px;height:auto;aspect-ratio:16/9;"
           "display:block;border:1px solid #ccc;background:#dde6ee}\n"
@@ -453,7 +454,7 @@ static void put_impacts(FILE *out, const rs_report_inputs *in)
                  "velocities of the CG along the ground and vertically and the roll rate, the "
                  "impact's pose (&phi;, r), the model's e and &mu;, its duration, the changes "
                  "of velocity, the impulses and the energy lost.</p>\n", n, n == 1 ? "" : "s");
-    fputs("<table class=\"impacts\" id=\"impact-table\">\n", out);
+    fputs("<div class=\"wide\"><table class=\"impacts\" id=\"impact-table\">\n", out);
     put_impact_header(out, in->units);
     for (int i = 0; i < n; i++) {
         fprintf(out, "<tr data-impact=\"%d\"><td>%d</td>", i + 1, i + 1);
@@ -472,7 +473,7 @@ static void put_impacts(FILE *out, const rs_report_inputs *in)
         }
         fputs("</tr>\n", out);
     }
-    fputs("</table>\n", out);
+    fputs("</table></div>\n", out);
 }
 
 /* ---- pictures -------------------------------------------------------------------------------- */

@@ -298,18 +298,26 @@ static void draw_path(FILE *out, const plan_frame *f, const rs_plot_run *run)
     fprintf(out, "\"/>\n");
 }
 
-/* A dimension line from a to b, `below` user units under the path, with its text. */
+/* A dimension line from a to b, drawn `offset` user units to the side of the straight line
+ * between them (below it for a line along x), with its text. */
 static void draw_distance(FILE *out, const plan_frame *f, const double *a, const double *b,
-                          double below, const char *name, rs_unit_system units)
+                          double offset, const char *name, rs_unit_system units)
 {
     double distance = hypot(b[0] - a[0], b[1] - a[1]);
-    double x1 = page_x(f, a[0]), y1 = page_y(f, a[1]) + below;
-    double x2 = page_x(f, b[0]), y2 = page_y(f, b[1]) + below;
+    double x1 = page_x(f, a[0]), y1 = page_y(f, a[1]), x2 = page_x(f, b[0]), y2 = page_y(f, b[1]);
+    double length = hypot(x2 - x1, y2 - y1);
+    if (length < 1.0) return;
+    /* The page's normal to the line, turned to point down the page (or right when vertical). */
+    double nx = -(y2 - y1) / length, ny = (x2 - x1) / length;
+    if (ny < 0.0 || (ny == 0.0 && nx < 0.0)) nx = -nx, ny = -ny;
+    x1 += offset * nx, y1 += offset * ny, x2 += offset * nx, y2 += offset * ny;
+    bool steep = fabs(y2 - y1) > fabs(x2 - x1);
     fprintf(out, "<g class=\"distance\"><line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
                  "style=\"stroke:#1e50b4;stroke-width:1.5\" marker-start=\"url(#plan-tick)\" "
                  "marker-end=\"url(#plan-tick)\"/>\n", x1, y1, x2, y2);
-    fprintf(out, "<text x=\"%.1f\" y=\"%.1f\" class=\"distance\">%s %.2f %s</text></g>\n",
-            0.5 * (x1 + x2), 0.5 * (y1 + y2) + 16, name,
+    fprintf(out, "<text x=\"%.1f\" y=\"%.1f\" class=\"distance\"%s>%s %.2f %s</text></g>\n",
+            0.5 * (x1 + x2) + (steep ? 6.0 : 0.0), 0.5 * (y1 + y2) + (steep ? 0.0 : 16.0),
+            steep ? " style=\"text-anchor:start\"" : "", name,
             rs_plot_value(distance, RS_PQ_DISTANCE, units), rs_plot_unit(RS_PQ_DISTANCE, units));
 }
 
@@ -326,7 +334,7 @@ static void draw_scale_bar(FILE *out, const plan_frame *f, rs_unit_system units)
     fprintf(out, "<text x=\"%.1f\" y=\"%.1f\" class=\"scale\">%g %s</text>\n", x + length + 8,
             y + 5, step, rs_plot_unit(RS_PQ_DISTANCE, units));
     fprintf(out, "<text x=\"%.1f\" y=\"%.1f\" class=\"scale\" text-anchor=\"end\">seen from "
-                 "above: x (travel) to the right, y (left) up</text>\n",
+                 "above: world x to the right, y up</text>\n",
             PLAN_MARGIN + f->width, y + 5);
 }
 
