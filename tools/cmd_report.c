@@ -314,7 +314,15 @@ static int write_page(report_job *job, FILE *err)
         fprintf(err, "rollsim report: %s: cannot write: %s\n", job->file, strerror(errno));
         return -1;
     }
-    fchmod(fd, 0644);
+    /* mkstemp makes it 0600; the page is as readable as fopen would make it. */
+    mode_t mask = umask(0);
+    umask(mask);
+    if (fchmod(fd, 0666 & ~mask) != 0) {
+        fprintf(err, "rollsim report: %s: %s\n", temporary, strerror(errno));
+        close(fd);
+        unlink(temporary);
+        return -1;
+    }
     FILE *page = fdopen(fd, "w");
     if (!page) {
         close(fd);
