@@ -186,6 +186,7 @@ static void test_report_carries_the_runs_own_numbers(void **state)
     /* Units in the headers; the run rested, so no warning. */
     assert_contains(page, "v<sub>y</sub> before [m/s]");
     assert_contains(page, "t [s]");
+    assert_contains(page, "data-key=\"launch\">SAE J2114 dolly<");
     assert_null(strstr(page, "NOT AT REST"));
     free(page);
 }
@@ -237,9 +238,21 @@ static void test_run_report_writes_the_page_into_its_out_directory(void **state)
     char dir[256], path[320];
     join(in->root, "run-report", dir, sizeof dir);
     succeeds((const char *const[]){"run", SCENARIO, "--out", dir, "--report", "--set",
-                                   "launch.speed=30mph", NULL});
+                                   "launch.speed=30mph", "--units", "us", NULL});
     char *page = read_whole_file(join(dir, "report.html", path, sizeof path));
     assert_contains(page, "<code>launch.speed=30mph</code>");
+    assert_contains(page, "data-key=\"dolly_speed\">30.00 mph<");
+    free(page);
+    /* The run wrote its files in US units (vy_i_mph, r_in, ...); a report in SI reads them. */
+    char *csv = read_whole_file(join(dir, "impacts.csv", path, sizeof path));
+    assert_contains(csv, "vy_i_mph");
+    free(csv);
+    char file[320];
+    join(dir, "si.html", file, sizeof file);
+    succeeds((const char *const[]){"report", dir, "--out", file, NULL});
+    page = read_whole_file(file);
+    assert_contains(page, "v<sub>y</sub> before [m/s]");
+    assert_contains(page, "data-key=\"dolly_speed\">13.41 m/s<");
     free(page);
     fails((const char *const[]){"run", SCENARIO, "--report", NULL}, RS_EXIT_USAGE,
           (const char *const[]){"--report", "--out", NULL});

@@ -267,7 +267,7 @@ static int draw_figures(report_job *job, FILE *err)
         f->name = figure_kinds[i].name;
         f->caption = figure_kinds[i].caption;
         if (figure_kinds[i].needs_vehicle && !job->scenario) {
-            f->caption = "No filmstrip: the vehicle is not known (see Vehicle and ground).";
+            f->caption = "No filmstrip: the vehicle is not known (see Launch, vehicle and ground).";
             continue;
         }
         char path[4400];

@@ -238,9 +238,60 @@ static const char *shape_name(rs_shape_type shape)
     }
 }
 
+static void quantity_row(FILE *out, const char *label, const char *key, double si,
+                         rs_plot_quantity q, rs_unit_system units, int decimals)
+{
+    row_start(out, label, key);
+    put_quantity(out, si, q, units, decimals);
+    fputs("</td></tr>\n", out);
+}
+
+/* How the rollover starts: the J2114 dolly's settings, or the initial state. */
+static void put_launch(FILE *out, const rs_scenario *sc, rs_unit_system u)
+{
+    fputs("<table class=\"facts\" id=\"launch\">\n", out);
+    if (sc->type == RS_LAUNCH_DOLLY) {
+        const rs_dolly_launch *d = &sc->dolly;
+        text_row(out, "launch", "launch", "SAE J2114 dolly");
+        quantity_row(out, "dolly speed", "dolly_speed", d->speed, RS_PQ_SPEED, u, 2);
+        quantity_row(out, "platform angle", "platform_angle", d->platform_angle, RS_PQ_ANGLE, u,
+                     1);
+        quantity_row(out, "flange height", "flange_height", d->flange_height, RS_PQ_DISTANCE, u,
+                     3);
+        quantity_row(out, "dolly deceleration", "dolly_deceleration",
+                     d->deceleration / sc->gravity, RS_PQ_GS, u, 1);
+        row_start(out, "trip friction", "trip_friction");
+        fprintf(out, "%.2f</td></tr>\n", d->trip_friction);
+        text_row(out, "leading side", "leading_side",
+                 d->leading_side == RS_LEADING_DRIVER ? "driver's" : "passenger's");
+    } else {
+        const rs_initial_state *s = &sc->initial;
+        text_row(out, "launch", "launch", "initial state");
+        row_start(out, "CG position x, y, z", "initial_position");
+        fprintf(out, "%.3f, %.3f, %.3f ", rs_plot_value(s->position[0], RS_PQ_DISTANCE, u),
+                rs_plot_value(s->position[1], RS_PQ_DISTANCE, u),
+                rs_plot_value(s->position[2], RS_PQ_DISTANCE, u));
+        rs_html_put_text(out, rs_plot_unit(RS_PQ_DISTANCE, u));
+        fputs("</td></tr>\n", out);
+        row_start(out, "CG velocity x, y, z", "initial_velocity");
+        fprintf(out, "%.2f, %.2f, %.2f ", rs_plot_value(s->velocity[0], RS_PQ_SPEED, u),
+                rs_plot_value(s->velocity[1], RS_PQ_SPEED, u),
+                rs_plot_value(s->velocity[2], RS_PQ_SPEED, u));
+        rs_html_put_text(out, rs_plot_unit(RS_PQ_SPEED, u));
+        fputs("</td></tr>\n", out);
+        row_start(out, "roll, pitch, yaw", "initial_angles");
+        fprintf(out, "%.1f, %.1f, %.1f deg</td></tr>\n", s->roll * 180.0 / M_PI,
+                s->pitch * 180.0 / M_PI, s->yaw * 180.0 / M_PI);
+        row_start(out, "roll, pitch, yaw rates", "initial_rates");
+        fprintf(out, "%.1f, %.1f, %.1f deg/s</td></tr>\n", s->body_rates[0] * 180.0 / M_PI,
+                s->body_rates[1] * 180.0 / M_PI, s->body_rates[2] * 180.0 / M_PI);
+    }
+    fputs("</table>\n", out);
+}
+
 static void put_vehicle(FILE *out, const rs_report_inputs *in)
 {
-    fputs("<h2 id=\"vehicle\">Vehicle and ground</h2>\n", out);
+    fputs("<h2 id=\"vehicle\">Launch, vehicle and ground</h2>\n", out);
     const rs_scenario *sc = in->run->geometry;
     if (!sc) {
         fputs("<table class=\"facts\">\n", out);
@@ -253,6 +304,7 @@ static void put_vehicle(FILE *out, const rs_report_inputs *in)
     }
     const rs_vehicle *v = &sc->vehicle;
     rs_unit_system u = in->units;
+    put_launch(out, sc, u);
     fputs("<table class=\"facts\">\n", out);
     text_row(out, "vehicle", "vehicle", v->name);
     row_start(out, "mass", "mass");
