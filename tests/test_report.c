@@ -271,6 +271,8 @@ static void test_report_of_a_run_ended_at_its_limit_says_not_at_rest(void **stat
     char *page = read_whole_file(join(dir, "report.html", path, sizeof path));
     assert_contains(page, "id=\"not-at-rest\">NOT AT REST");
     assert_contains(page, "orientation at the end (NOT AT REST)");
+    assert_contains(page, "roll distance, trip to the end (NOT AT REST)");
+    assert_contains(page, "average deceleration (speed / time) (NOT AT REST)");
     free(page);
 }
 

@@ -50,7 +50,8 @@ void rs_help_report(FILE *out)
             "  every figure of 'rollsim plot DIR' (histories, filmstrip, distance) as inline SVG;\n"
             "  the rollover playing in 3-D: the glTF of 'rollsim export DIR' (base64) in a\n"
             "    three.js viewer (play, pause, time slider; drag to turn), three.js inlined from\n"
-            "    Debian's libjs-three (" THREE_JS_DIR "; apt-get install -y libjs-three).\n"
+            "    Debian's libjs-three (" THREE_JS_DIR "; apt-get install -y libjs-three;\n"
+            "    the environment's ROLLSIM_THREE_DIR names another place).\n"
             "Every value carries its unit: SI or, with --units us, ft, mph, lbf s, ft-lb.\n"
             "--pdf prints the page with headless chromium (" CHROMIUM "; apt-get install -y\n"
             "chromium) to FILE.pdf. Prints the files written.\n\n");

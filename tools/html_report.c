@@ -407,15 +407,21 @@ static void put_outcome(FILE *out, const rs_report_inputs *in)
     summary_row(out, in, "trip speed", "trip_speed_mps", 1.0, RS_PQ_SPEED, 2);
     summary_row(out, in, rest ? "rest time (from release)" : "end time (NOT AT REST)",
                 "rest_time_s", 1.0, RS_PQ_TIME, 3);
-    summary_row(out, in, "duration, trip to rest", "duration_s", 1.0, RS_PQ_TIME, 3);
-    summary_row(out, in, "roll distance, trip to rest", "roll_distance_m", 1.0, RS_PQ_DISTANCE,
-                2);
-    summary_row(out, in, "travel distance, release to rest", "travel_distance_m", 1.0,
-                RS_PQ_DISTANCE, 2);
-    summary_row(out, in, "average deceleration (speed / time)", "average_deceleration_g", 1.0,
-                RS_PQ_GS, 3);
-    summary_row(out, in, "average deceleration (v\xc2\xb2 / 2 g d)",
-                "average_deceleration_distance_g", 1.0, RS_PQ_GS, 3);
+    /* Of a run that stopped at its limit, every "to rest" is to where it stopped. */
+    const char *to = rest ? "rest" : "the end (NOT AT REST)";
+    char label[96];
+    snprintf(label, sizeof label, "duration, trip to %s", to);
+    summary_row(out, in, label, "duration_s", 1.0, RS_PQ_TIME, 3);
+    snprintf(label, sizeof label, "roll distance, trip to %s", to);
+    summary_row(out, in, label, "roll_distance_m", 1.0, RS_PQ_DISTANCE, 2);
+    snprintf(label, sizeof label, "travel distance, release to %s", to);
+    summary_row(out, in, label, "travel_distance_m", 1.0, RS_PQ_DISTANCE, 2);
+    snprintf(label, sizeof label, "average deceleration (speed / time)%s",
+             rest ? "" : " (NOT AT REST)");
+    summary_row(out, in, label, "average_deceleration_g", 1.0, RS_PQ_GS, 3);
+    snprintf(label, sizeof label, "average deceleration (v\xc2\xb2 / 2 g d)%s",
+             rest ? "" : " (NOT AT REST)");
+    summary_row(out, in, label, "average_deceleration_distance_g", 1.0, RS_PQ_GS, 3);
     put_segment_decelerations(out, in);
     summary_row(out, in, "peak roll rate", "peak_roll_rate_degps", DEG, RS_PQ_RATE, 1);
     summary_row(out, in, "peak roll rate at", "peak_roll_rate_time_s", 1.0, RS_PQ_TIME, 3);
