@@ -412,6 +412,32 @@ static void test_report_without_three_js_names_the_package(void **state)
     assert_int_equal(entries(dir), 3);
 }
 
+static void test_report_of_a_run_without_its_scenario_says_what_is_missing(void **state)
+{
+    const inputs *in = *state;
+    char dir[256], path[320];
+    join(in->root, "no-scenario", dir, sizeof dir);
+    assert_int_equal(mkdir(dir, 0777), 0);
+    copy_file(in->run, dir, "trajectory.csv");
+    copy_file(in->run, dir, "impacts.csv");
+    cJSON *summary = read_summary(in);
+    cJSON_DeleteItemFromObject(summary, "scenario_file");
+    char *text = cJSON_Print(summary);
+    write_text(dir, "summary.json", text);
+    free(text);
+    cJSON_Delete(summary);
+    cli_run run = run_cli((const char *const[]){"report", dir, NULL});
+    if (run.status != RS_EXIT_OK) fail_msg("exit %d: %s", run.status, run.err);
+    assert_contains(run.err, "names no scenario_file");
+    free_run(&run);
+    char *page = read_whole_file(join(dir, "report.html", path, sizeof path));
+    assert_contains(page, "No 3-D view: the vehicle is not known.");
+    assert_contains(page, "No filmstrip");
+    assert_contains(page, "<figure id=\"figure-histories\">\n<svg");
+    assert_null(strstr(page, "id=\"rollover-glb\""));
+    free(page);
+}
+
 /* ---- in a real browser ------------------------------------------------------------------- */
 
 /* The number in attribute `name`="N" of the page's DOM, or -1. */
@@ -504,6 +530,7 @@ int main(void)
         cmocka_unit_test(test_report_of_a_missing_directory_is_an_error),
         cmocka_unit_test(test_report_of_a_garbage_directory_is_an_error_and_leaves_nothing),
         cmocka_unit_test(test_report_without_three_js_names_the_package),
+        cmocka_unit_test(test_report_of_a_run_without_its_scenario_says_what_is_missing),
         cmocka_unit_test(test_report_opens_in_headless_chromium_and_draws_the_rollover),
         cmocka_unit_test(test_report_pdf_prints_through_chromium_or_says_why_not),
     };
