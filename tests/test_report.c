@@ -187,6 +187,7 @@ static void test_report_carries_the_runs_own_numbers(void **state)
     assert_contains(page, "v<sub>y</sub> before [m/s]");
     assert_contains(page, "t [s]");
     assert_contains(page, "data-key=\"launch\">SAE J2114 dolly<");
+    assert_contains(page, "<code>settings.parts.roof.restitution</code></th><td>0.1<");
     assert_null(strstr(page, "NOT AT REST"));
     free(page);
 }

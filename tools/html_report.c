@@ -199,6 +199,41 @@ static void put_head(FILE *out, const rs_report_inputs *in)
     fputs("</h1>\n", out);
 }
 
+/* Every model setting summary.json records, by its key path ("parts.roof.restitution"). */
+static void put_setting_rows(FILE *out, const cJSON *object, const char *prefix)
+{
+    const cJSON *item;
+    cJSON_ArrayForEach(item, object) {
+        char key[256];
+        snprintf(key, sizeof key, "%s%s", prefix, item->string ? item->string : "?");
+        if (cJSON_IsObject(item)) {
+            char nested[264];
+            snprintf(nested, sizeof nested, "%s.", key);
+            put_setting_rows(out, item, nested);
+            continue;
+        }
+        fputs("<tr><th><code>", out);
+        rs_html_put_text(out, key);
+        fputs("</code></th><td>", out);
+        if (cJSON_IsString(item)) rs_html_put_text(out, item->valuestring);
+        else if (cJSON_IsNumber(item)) fprintf(out, "%.6g", item->valuedouble);
+        else if (cJSON_IsBool(item)) fputs(cJSON_IsTrue(item) ? "true" : "false", out);
+        else fputs("null", out);
+        fputs("</td></tr>\n", out);
+    }
+}
+
+static void put_settings(FILE *out, const rs_report_inputs *in)
+{
+    const cJSON *settings = cJSON_GetObjectItemCaseSensitive(in->summary, "settings");
+    if (!cJSON_IsObject(settings)) return;
+    fputs("<details id=\"settings\"><summary>Every model setting of the run, as summary.json "
+          "records it (SI; the unit is the key's last word: _s, _m, _mps, _npm, ...)</summary>\n"
+          "<table class=\"facts\">\n", out);
+    put_setting_rows(out, settings, "settings.");
+    fputs("</table></details>\n", out);
+}
+
 static void put_identity(FILE *out, const rs_report_inputs *in)
 {
     const cJSON *s = in->summary;
@@ -227,6 +262,7 @@ static void put_identity(FILE *out, const rs_report_inputs *in)
                                        "angles in deg"
                                      : "SI (m, m/s, kN&middot;s, kJ); angles in deg");
     fputs("</table>\n", out);
+    put_settings(out, in);
 }
 
 static const char *shape_name(rs_shape_type shape)
