@@ -317,30 +317,110 @@ static bool bottomed_out(const rs_part *part, double clearance)
     return part->contact.crush_depth > 0.0 && clearance < -part->contact.crush_depth;
 }
 
+/* The normal speed of the deepest point of `part` at s, its lever from the CG, and the ground's
+ * normal there; false if the part does not touch. */
+static bool deepest_point_motion(const run_context *c, int part, const rs_body_state *s,
+                                 double *speed, double arm[3], double normal[3])
+{
+    rs_part_pose pose;
+    pose_of(s, &pose);
+    rs_ground_contact contact;
+    if (!rs_ground_part_contact(&c->sc->ground, &c->sc->vehicle.parts[part], &pose, &contact))
+        return false;
+    double spin[3];
+    rs_sub(contact.point, s->position, arm);
+    rs_cross(s->angular_velocity, arm, spin);
+    memcpy(normal, contact.normal, sizeof contact.normal);
+    *speed = rs_dot(s->velocity, normal) + rs_dot(spin, normal);
+    return true;
+}
+
+/* settings.bottoming: arrest. The part of impact `impact`'s region at the crush depth goes no
+ * deeper: the share f of what is left of the impulse that stops its deepest point acts now, and
+ * the rest, (1 - f) of it, over what is left of dt. The impulse over dt stays the model's, and
+ * the region's give never passes the crush depth by more than a step's travel. True if the
+ * point was stopped (or is already leaving); false if what is left cannot stop it (it ends then,
+ * as bottoming: end does). */
+static bool arrest_impact(run_context *c, rs_body_state *s, int impact, int part)
+{
+    double speed, arm[3], normal[3];
+    if (!deepest_point_motion(c, part, s, &speed, arm, normal)) return true;
+    if (speed >= 0.0) return true;
+    double dv[3] = {0}, dw[3] = {0};
+    for (int i = 0; i < c->pulse_count; i++) {
+        const impact_pulse *p = &c->pulses[i];
+        double left = p->end - fmax(p->start, s->time);
+        if (p->impact != impact || !(left > 0.0)) continue;
+        for (int k = 0; k < 3; k++) {
+            dv[k] += p->acceleration[k] * left;
+            dw[k] += p->angular[k] * left;
+        }
+    }
+    double spin[3];
+    rs_cross(dw, arm, spin);
+    double effect = rs_dot(dv, normal) + rs_dot(spin, normal);
+    if (!(effect > -speed)) return false;
+    double f = -speed / effect, before = mechanical_energy(c, s);
+    for (int k = 0; k < 3; k++) {
+        s->velocity[k] += f * dv[k];
+        s->angular_velocity[k] += f * dw[k];
+    }
+    for (int i = 0; i < c->pulse_count; i++) {
+        impact_pulse *p = &c->pulses[i];
+        if (p->impact != impact) continue;
+        for (int k = 0; k < 3; k++) {
+            p->acceleration[k] *= 1.0 - f;
+            p->angular[k] *= 1.0 - f;
+        }
+    }
+    double taken = before - mechanical_energy(c, s);
+    rs_impact_record *rec = &c->run->impacts[impact];
+    rec->energy_dissipated += taken;
+    c->run->outcome.energy_impacts += taken;
+    rec->arrests++;
+    return true;
+}
+
+/* arrest_impact for every part of the impact's region past its crush depth; false if one of
+ * them cannot be stopped. */
+static bool arrest_region(run_context *c, rs_body_state *s, int impact, const double *clearance)
+{
+    const rs_impact_record *rec = &c->run->impacts[impact];
+    for (int k = 0; k < c->sc->vehicle.part_count; k++)
+        if ((rec->contact_parts & (1u << k)) && bottomed_out(&c->sc->vehicle.parts[k], clearance[k]) &&
+            !arrest_impact(c, s, impact, k))
+            return false;
+    return true;
+}
+
 /* Ends the impacts in progress any part of whose region has crushed its crush_depth into
  * the ground: the structure has bottomed out, and from now the ground's contact (an inelastic
  * constraint with Coulomb friction) takes what is left, rather than the impulse and the contact
- * both pushing. True if one ended. */
-static bool bottom_out(run_context *c, const rs_body_state *s)
+ * both pushing. With settings.bottoming: arrest the impact instead stops the part there and
+ * goes on (arrest_impact). True if one ended. */
+static bool bottom_out(run_context *c, rs_body_state *s)
 {
     if (!over_duration(c->set) || c->pulse_count == 0) return false;
     const double *clearance = clearances(c, s);
     bool ended = false;
     for (int i = 0; i < c->pulse_count; i++) {
-        rs_impact_record *rec = &c->run->impacts[c->pulses[i].impact];
+        int impact = c->pulses[i].impact;
+        rs_impact_record *rec = &c->run->impacts[impact];
         int deep = -1;
         for (int k = 0; k < c->sc->vehicle.part_count && deep < 0; k++)
             if ((rec->contact_parts & (1u << k)) && bottomed_out(&c->sc->vehicle.parts[k], clearance[k]))
                 deep = k;
         if (deep < 0) continue;
-        for (int j = 0; j < c->pulse_count; j++) {
-            impact_pulse *p = &c->pulses[j];
-            if (p->impact != c->pulses[i].impact) continue;
-            p->end = fmax(p->start, fmin(p->end, s->time));
-        }
         if (rec->bottomed == 0.0) {
             rec->bottomed = fmax(s->time - rec->time, 1e-9);
             rec->bottomed_part = deep;
+        }
+        if (c->set->bottoming == RS_BOTTOMING_ARREST && arrest_region(c, s, impact, clearance))
+            continue;
+        for (int j = 0; j < c->pulse_count; j++) {
+            impact_pulse *p = &c->pulses[j];
+            if (p->impact != impact) continue;
+            p->end = fmax(p->start, fmin(p->end, s->time));
         }
         rec->undisturbed = false;
         ended = true;
@@ -391,8 +471,10 @@ static bool over_duration(const rs_sim_settings *s)
 static bool part_active(const run_context *c, int part, double clearance)
 {
     if (!over_duration(c->set)) return true;
-    /* A structure crushes only so far: deeper, the ground stops it. */
-    if (bottomed_out(&c->sc->vehicle.parts[part], clearance)) return true;
+    /* A structure crushes only so far: deeper, the ground stops it (bottoming: end; with arrest
+     * the impact itself stops it, arrest_impact). */
+    if (c->set->bottoming == RS_BOTTOMING_END && bottomed_out(&c->sc->vehicle.parts[part], clearance))
+        return true;
     for (int i = 0; i < c->pulse_count; i++)
         if (c->run->impacts[c->pulses[i].impact].contact_parts & (1u << part)) return false;
     return true;
@@ -1465,11 +1547,12 @@ static bool advance_in_contact(run_context *c, rs_body_state *s, double *rest_ti
 {
     rs_outcome *o = &c->run->outcome;
     rs_body_state previous = *s;
-    double energy = mechanical_energy(c, s), roll = c->roll;
+    double roll = c->roll;
     double work[MAX_PULSES] = {0};
     int impact_count = c->run->impact_count;
     mark_trip(c, s, false);
     if (bottom_out(c, s)) accept_pulses(c, work, s);
+    double energy = mechanical_energy(c, s);   /* after an arrest, booked to its impact */
     impacts_in_contact(c, s);
     if (c->run->impact_count > impact_count) mark_trip(c, &previous, true);
     /* The trajectory's impact instant is the state just before it, as in flight. */

@@ -49,6 +49,8 @@ typedef struct rs_impact_record {
                                       * contact took over (the rest of the impulse not given);
                                       * 0 when it ran its whole dt */
     int bottomed_part;               /* the part that bottomed out, or -1 */
+    int arrests;                     /* settings.bottoming: arrest: how often its region was
+                                      * stopped at the crush depth (bottomed: the first time) */
     /* How its change (result.change; the gravity impulse g dt n acts at a constant rate over
      * dt but for literal) acted, per settings.impulse: a share compression_share at a constant
      * rate over [time, time + compression_time] (at touchdown if that is 0), the rest at a

@@ -36,6 +36,7 @@ rs_sim_settings rs_default_sim_settings(void)
     s.contact_damping = 4.5e4;
     s.contact_correction_speed = 0.1;
     s.joining = RS_JOINING_FRICTIONLESS;
+    s.bottoming = RS_BOTTOMING_END;
     s.free_rolling_wheels = false;
     s.rolling_resistance = 0.015;
     s.rest_speed = 0.05;
@@ -124,6 +125,9 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
                                                         false, 0.0, 10.0);
     static const char *const joinings[] = {"frictionless", "contact", "region", NULL};
     s->joining = (rs_joining)rs_config_choice(rd, map, "joining", joinings, d.joining, false);
+    static const char *const bottomings[] = {"end", "arrest", NULL};
+    s->bottoming = (rs_bottoming)rs_config_choice(rd, map, "bottoming", bottomings, d.bottoming,
+                                                  false);
     s->free_rolling_wheels = rs_config_bool(rd, map, "free_rolling_wheels", d.free_rolling_wheels);
     s->rolling_resistance = rs_config_quantity_in(rd, map, "rolling_resistance", RS_DIM_NONE,
                                                   d.rolling_resistance, false, 0.0, 1.0);

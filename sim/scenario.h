@@ -48,6 +48,12 @@ typedef enum rs_joining {
     RS_JOINING_FRICTIONLESS = 0, RS_JOINING_CONTACT, RS_JOINING_REGION
 } rs_joining;
 
+/* What an impact does when a part of its region has crushed its crush_depth (docs/sequence.md,
+ * "Bottoming out"): it ends there and the ground's contact takes the rest (end), or it gives at
+ * once the share of what is left of its impulse that stops the part going deeper, and the rest
+ * over what is left of dt (arrest): the whole impulse is the model's either way. */
+typedef enum rs_bottoming { RS_BOTTOMING_END = 0, RS_BOTTOMING_ARREST } rs_bottoming;
+
 typedef enum rs_point_rule { RS_POINT_DEEPEST = 0, RS_POINT_MIDDLE, RS_POINT_PRESSURE } rs_point_rule;
 
 typedef struct rs_sim_settings {
@@ -69,6 +75,7 @@ typedef struct rs_sim_settings {
     double contact_damping;          /* N s/m per contact point */
     double contact_correction_speed; /* m/s: the fastest an overlap is pushed out */
     rs_joining joining;              /* what a part touching during an impact gets */
+    rs_bottoming bottoming;          /* what an impact does when its region bottoms out */
     bool free_rolling_wheels;        /* wheels roll freely (else locked: they slide any way) */
     double rolling_resistance;       /* free-rolling wheels along their rolling direction */
     double rest_speed, rest_rate;    /* m/s, rad/s: below both ... */

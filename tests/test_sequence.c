@@ -552,6 +552,56 @@ static void test_bottoming_out_bounds_the_crush(void **state)
 
 /* The elastic limit: with settings.rebound_speed, no impact's contact point leaves faster than
  * it, and an impact that approaches slowly keeps the part's own restitution. */
+/* settings.bottoming: arrest. A flat landing on the four wheels at 1.6 m/s, whose spread impulse
+ * would take them 0.12 m into the ground (v dt / (2 (1+e)), above), with a wheel crush depth of
+ * 3 cm: arrested, the wheels go no deeper than the crush depth and a flight step's travel
+ * (1.6 m/s x 5 ms), and the impact still runs its whole dt to exactly its model's change; ended
+ * (bottoming: end, the default), the ground's contact takes over and the net change is not the
+ * model's. */
+static void test_bottoming_arrest_keeps_the_impulse(void **state)
+{
+    (void)state;
+    rs_scenario *probe = scenario_ok("type: initial\nvehicle: " FORD_SUV "\n"
+                                     "initial: {position: [0, 0, 3 m], velocity: [0, 0, 0]}\n");
+    double z = height_above_ground(&probe->vehicle, 0.0, 1e-4);
+    free(probe);
+    static const char *const rules[] = {"arrest", "end"};
+    for (int k = 0; k < 2; k++) {
+        char text[640];
+        snprintf(text, sizeof text,
+                 "type: initial\nvehicle: " FORD_SUV "\n"
+                 "initial: {position: [0, 0, %.6f], velocity: [0, 0, -1.6 m/s]}\n"
+                 "settings: {bottoming: %s, max_time: 2 s}\n", z, rules[k]);
+        const char *sets[] = {"vehicle.contact.wheel.crush_depth=0.03m"};
+        char err[512];
+        rs_scenario *sc = scenario_from_text(text, sets, 1, err, sizeof err);
+        if (!sc) fail_msg("%s", err);
+        rs_run run = {.record_trajectory = true};
+        simulate_ok(sc, &run);
+        assert_true(run.impact_count >= 1);
+        const rs_impact_record *r = &run.impacts[0];
+        double dt = r->model.contact.duration, deepest = 0.0;
+        for (double t = r->time; t <= r->time + dt; t += 1e-3)
+            deepest = fmax(deepest, wheel_depth_at(sc, &run, t));
+        print_message("bottoming %s: deepest %.4f m, arrests %d, net dVz %.4f, model %.4f m/s\n",
+                      rules[k], deepest, r->arrests, r->net_change.vertical,
+                      r->result.change.vertical);
+        assert_true(r->bottomed > 0.0);
+        if (k == 0) {
+            assert_true(r->arrests >= 1);
+            assert_true(deepest < 0.03 + 1.6 * 0.005 + 1e-3);
+            assert_true(r->undisturbed);
+            assert_close(r->net_change.vertical, r->result.change.vertical, 1e-9);
+            assert_close(r->net_change.roll_rate, r->result.change.roll_rate, 1e-9);
+        } else {
+            assert_int_equal(r->arrests, 0);
+            assert_false(r->undisturbed);
+        }
+        rs_run_free(&run);
+        free(sc);
+    }
+}
+
 static void test_rebound_speed_caps_restitution(void **state)
 {
     (void)state;
@@ -738,6 +788,7 @@ int main(void)
         cmocka_unit_test(test_rest_overlap_is_reported),
         cmocka_unit_test(test_curb_trip),
         cmocka_unit_test(test_bottoming_out_bounds_the_crush),
+        cmocka_unit_test(test_bottoming_arrest_keeps_the_impulse),
         cmocka_unit_test(test_rebound_speed_caps_restitution),
         cmocka_unit_test(test_impact_roll_span_limits_duration),
         cmocka_unit_test(test_joining_friction),

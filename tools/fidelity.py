@@ -77,7 +77,9 @@ def metrics(run, speed):
     gain_speed = gain_energy = 0
     worst_extra_dvz = worst_extra_dvz_full = 0.0
     for imp in run["impacts"]:
-        if float(imp["bottomed_s"]) == 0.0:   # it ran its whole dt
+        # it ran its whole dt: it never bottomed out, or its region was arrested at the crush
+        # depth (settings.bottoming: arrest) and it went on
+        if float(imp["bottomed_s"]) == 0.0 or int(imp.get("arrests", "0")) > 0:
             worst_extra_dvz_full = max(worst_extra_dvz_full,
                                        float(imp["net_dvz_mps"]) - float(imp["dvz_mps"]))
         vy, dvy = float(imp["vy_i_mps"]), float(imp["net_dvy_mps"])

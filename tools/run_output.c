@@ -46,6 +46,8 @@ static cJSON *settings_json(const rs_scenario *sc)
     cJSON_AddNumberToObject(o, "contact_correction_speed_mps", s->contact_correction_speed);
     static const char *const joinings[] = {"frictionless", "contact", "region"};
     cJSON_AddStringToObject(o, "joining", joinings[s->joining]);
+    static const char *const bottomings[] = {"end", "arrest"};
+    cJSON_AddStringToObject(o, "bottoming", bottomings[s->bottoming]);
     cJSON_AddBoolToObject(o, "free_rolling_wheels", s->free_rolling_wheels);
     cJSON_AddNumberToObject(o, "rolling_resistance", s->rolling_resistance);
     cJSON_AddNumberToObject(o, "rest_speed_mps", s->rest_speed);
@@ -301,7 +303,7 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
                "phi_deg,r_%s,e,mu,mu_available,mu_critical,dt_s,dvy_%s,dvz_%s,dw_degps,"
                "vzc_i_%s,vzc_f_%s,vyc_i_%s,vyc_f_%s,pz_%s,py_%s,de_%s,de_pct,de_applied_%s,"
                "cx_%s,cy_%s,cz_%s,net_dvy_%s,net_dvz_%s,net_dw_degps,undisturbed,region,"
-               "bottomed_s,bottomed_part\n",
+               "bottomed_s,bottomed_part,arrests\n",
             m, l, v, v, l, v, v, v, v, v, v, p, p, e, e, x, x, x, v, v);
     for (int i = 0; i < run->impact_count; i++) {
         const rs_impact_record *r = &run->impacts[i];
@@ -310,7 +312,7 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
         char region[RS_VEHICLE_MAX_PARTS * (RS_PART_NAME_MAX + 1)];
         fprintf(f, "%d,%.6f,%s,%s,%s,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,"
                    "%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.2f,%.3f,%.2f,%.4f,%.4f,%.4f,"
-                   "%.4f,%.4f,%.3f,%d,%s,%.4f,%s\n",
+                   "%.4f,%.4f,%.3f,%d,%s,%.4f,%s,%d\n",
                 i + 1, r->time, sc->vehicle.parts[r->part].name,
                 rs_part_kind_name(sc->vehicle.parts[r->part].kind), r->surface, r->roll_angle * DEG,
                 rs_to_output(d->body.mass, RS_DIM_MASS, u),
@@ -336,7 +338,8 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
                 rs_to_output(r->net_change.vertical, RS_DIM_SPEED, u),
                 r->net_change.roll_rate * DEG, r->undisturbed ? 1 : 0,
                 region_names(&sc->vehicle, r->contact_parts, region, sizeof region), r->bottomed,
-                r->bottomed_part >= 0 ? sc->vehicle.parts[r->bottomed_part].name : "");
+                r->bottomed_part >= 0 ? sc->vehicle.parts[r->bottomed_part].name : "",
+                r->arrests);
     }
     return rs_atomic_commit(&file, err, errlen);
 }
