@@ -14,7 +14,7 @@
 #include "sim/rollover.h"
 #include "sim/scenario.h"
 
-#define RS_BATCH_MAX_ASSIGNMENTS 16
+#define RS_BATCH_MAX_ASSIGNMENTS 32   /* run --robustness: launch speed and 4 per part kind */
 #define RS_BATCH_ASSIGNMENT_MAX 160
 
 typedef struct rs_batch_assignments {

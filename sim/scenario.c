@@ -162,6 +162,10 @@ int rs_scenario_read(rs_config *config, rs_scenario *scenario, char *err, size_t
     const rs_config_node *settings = rs_config_get(&rd, NULL, "settings", RS_CONFIG_MAP, false);
     scenario->settings = rs_default_sim_settings();
     if (!rd.failed && settings) read_settings(&rd, settings, &scenario->settings);
+    /* The ranges of `run --robustness` (tools/robustness.c reads them): nothing a run uses. */
+    const rs_config_node *uncertainty = rs_config_get(&rd, NULL, "uncertainty", RS_CONFIG_MAP,
+                                                      false);
+    if (!rd.failed && uncertainty) rs_config_mark_used((rs_config_node *)uncertainty);
     if (!rd.failed) rs_config_check_unused(&rd);
     if (!rd.failed) {
         char message[256];
@@ -192,6 +196,11 @@ void rs_scenario_source_free(rs_scenario_source *source)
 const char *rs_scenario_source_path(const rs_scenario_source *source)
 {
     return source != NULL ? rs_config_name(source->config) : "";
+}
+
+const rs_config *rs_scenario_source_config(const rs_scenario_source *source)
+{
+    return source != NULL ? source->config : NULL;
 }
 
 /* The file, its vehicle, the base assignments; with `check`, a first build too. */

@@ -115,6 +115,10 @@ int rs_scenario_source_load(const char *path, const char *const *assignments, in
 void rs_scenario_source_free(rs_scenario_source *source);
 /* The scenario file's name as given to rs_scenario_source_load ("" for NULL). */
 const char *rs_scenario_source_path(const rs_scenario_source *source);
+/* The source's configuration tree (the file, its vehicle included, the base assignments set),
+ * to look values up in without reading them: rs_config_root and the node accessors only, never
+ * the getters, which mark keys used. NULL for NULL. */
+const rs_config *rs_scenario_source_config(const rs_scenario_source *source);
 
 /* Builds the scenario with more assignments on top ("launch.speed=13.5"): the source's config
  * cloned, the assignments set on the clone, the clone read. Thread-safe: the source is only read.

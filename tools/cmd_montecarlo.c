@@ -11,7 +11,7 @@
 #include "tools/cli.h"
 #include "tools/progress.h"
 
-#define MAX_INPUTS RS_BATCH_MAX_ASSIGNMENTS
+#define MAX_INPUTS 16   /* --vary; at most RS_BATCH_MAX_ASSIGNMENTS */
 #define MAX_SAMPLES 10000000L
 
 static const rs_option_spec mc_options[] = {

@@ -4,10 +4,12 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "sim/batch.h"
 #include "sim/rollover.h"
 #include "tools/cli.h"
 #include "tools/plot.h"
 #include "tools/run_dir.h"
+#include "tools/robustness.h"
 #include "tools/run_output.h"
 
 static const rs_option_spec run_options[] = {
@@ -21,6 +23,10 @@ static const rs_option_spec run_options[] = {
      "with --out: also draw the pictures of 'rollsim plot DIR' (PNG) into DIR"},
     {"report", RS_OPTION_FLAG, RS_DIM_NONE,
      "with --out: also write DIR/report.html, as 'rollsim report DIR' does"},
+    {"robustness", RS_OPTION_INTEGER, RS_DIM_NONE,
+     "also run N neighbours (1 to 10000) at neighbouring settings and say how the outcome holds"},
+    {"threads", RS_OPTION_INTEGER, RS_DIM_NONE,
+     "threads for the --robustness neighbours (default: all cores); the same output for any"},
 };
 enum { RUN_OPTION_COUNT = sizeof run_options / sizeof run_options[0] };
 
@@ -28,11 +34,27 @@ void rs_help_run(FILE *out)
 {
     fprintf(out,
             "usage: rollsim run SCENARIO.yaml [--out DIR] [--set KEY=VALUE ...] [--units si|us]\n"
-            "                   [--json] [--plot] [--report]\n\n"
+            "                   [--json] [--plot] [--report] [--robustness N [--threads T]]\n\n"
             "Simulates a rollover from its launch (a SAE J2114 dolly, or an initial state) to rest\n"
             "as a chain of ground impacts, each resolved by the planar impact model of SAE\n"
             "2008-01-0178. Prints the impact table and the outcome: quarter-turns, rest\n"
-            "orientation, distances, times, decelerations, peak roll rate, energy.\n\n");
+            "orientation, distances, times, decelerations, peak roll rate, energy.\n\n"
+            "--robustness N (1 to %d) also runs N neighbours of the run, in parallel: the\n"
+            "launch speed +-0.5 mph (a type: initial scenario: each moving component of its\n"
+            "velocity) and each contact parameter (restitution, friction, duration,\n"
+            "sliding_friction) of each part kind the vehicle has +-10 %%, each uniform over its\n"
+            "range; or the ranges of the scenario's own block\n"
+            "    uncertainty: {launch.speed: 0.5 mph, vehicle.contact.roof.friction: 10 %%}\n"
+            "(any --set path the scenario gives a value, +- a quantity or a share of the value).\n"
+            "The neighbours are drawn with a seed from the scenario's name, so they are the same\n"
+            "every time and for any --threads; the run itself is run as without the option. It\n"
+            "prints how many neighbours gave the most common quarter-turn count and rest\n"
+            "orientation, the 5-95 %% range and median of their roll distance and deceleration,\n"
+            "and every quarter-turn count; failed neighbours are counted and the first reason\n"
+            "given. With --out: DIR/robustness.csv (each neighbour's settings, in the unit it\n"
+            "ran in, and outcomes: give a row back with --set to repeat it) and\n"
+            "DIR/robustness.json (the summary, SI), which 'rollsim report DIR' shows.\n\n",
+            RS_ROBUSTNESS_MAX_NEIGHBOURS);
     rs_option_value values[RUN_OPTION_COUNT];
     rs_option_set set = {"run", run_options, RUN_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
@@ -109,6 +131,65 @@ int rs_load_scenario_source(const rs_option_set *set, rs_scenario_source **sourc
     return 0;
 }
 
+/* The neighbours of the run (tools/robustness.h), their summary into *summary, and with a
+ * directory their files. An exit status. */
+static int run_neighbours(const rs_option_set *set, const rs_scenario *scenario,
+                          const rs_run *run, long count, int threads, rs_run_dir *dir,
+                          rs_robustness_summary *summary, FILE *err)
+{
+    rs_scenario_source *source;
+    if (rs_load_scenario_source(set, &source, err) != 0) return RS_EXIT_FAILURE;
+    rs_neighbourhood *hood = malloc(sizeof *hood);
+    rs_batch_result *results = calloc((size_t)count, sizeof *results);
+    char message[4400];
+    int status = RS_EXIT_OK;
+    if (!hood || !results) {
+        fprintf(err, "rollsim run: --robustness: out of memory for %ld neighbours\n", count);
+        status = RS_EXIT_FAILURE;
+    } else if (rs_neighbourhood_make(source, scenario, hood, message, sizeof message) != 0) {
+        fprintf(err, "rollsim run: --robustness: %s\n", message);
+        status = RS_EXIT_FAILURE;
+    }
+    rs_batch_def def = {.source = source, .job = rs_neighbour_job, .job_data = hood,
+                        .count = count, .threads = threads};
+    if (status == RS_EXIT_OK && rs_batch_check_paths(&def, message, sizeof message) != 0) {
+        fprintf(err, "rollsim run: --robustness: %s\n", message);
+        status = RS_EXIT_FAILURE;
+    }
+    if (status == RS_EXIT_OK) {
+        rs_batch_run(&def, results);
+        if (rs_robustness_summarise(hood, run, results, count, summary) != 0) {
+            fprintf(err, "rollsim run: --robustness: out of memory for the summary\n");
+            status = RS_EXIT_FAILURE;
+        } else if (summary->ran == 0) {
+            fprintf(err, "rollsim run: --robustness: every one of the %ld neighbours failed; "
+                         "the first: %s\n", count, summary->first_failure);
+            status = RS_EXIT_FAILURE;
+        }
+    }
+    if (status == RS_EXIT_OK && dir && rs_cli_primary()) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/robustness.csv", dir->path);
+        int written = rs_write_robustness_csv(path, hood, results, count, message, sizeof message);
+        if (written == 0) {
+            rs_run_dir_wrote(dir, path);
+            snprintf(path, sizeof path, "%s/robustness.json", dir->path);
+            cJSON *json = rs_robustness_json(summary);
+            written = rs_write_json(path, json, message, sizeof message);
+            cJSON_Delete(json);
+        }
+        if (written == 0) rs_run_dir_wrote(dir, path);
+        else {
+            fprintf(err, "rollsim run: %s\n", message);
+            status = RS_EXIT_FAILURE;
+        }
+    }
+    free(results);
+    free(hood);
+    rs_scenario_source_free(source);
+    return status;
+}
+
 int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
 {
     rs_option_value values[RUN_OPTION_COUNT];
@@ -128,6 +209,16 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
         fprintf(err, "rollsim run: --report writes into the --out directory: give --out DIR\n");
         return RS_EXIT_USAGE;
     }
+    long neighbours, threads;
+    if (rs_option_whole(&set, "robustness", 0, 1, RS_ROBUSTNESS_MAX_NEIGHBOURS, &neighbours,
+                        err) != 0 ||
+        rs_option_whole(&set, "threads", 0, 0, RS_MAX_THREADS, &threads, err) != 0)
+        return RS_EXIT_USAGE;
+    if (rs_option_is_set(&set, "threads") && !neighbours) {
+        fprintf(err, "rollsim run: --threads runs the --robustness neighbours: give "
+                     "--robustness N\n");
+        return RS_EXIT_USAGE;
+    }
     rs_scenario *scenario;
     if (rs_load_scenario_option(&set, &scenario, err) != 0) return RS_EXIT_FAILURE;
     const char *dir = rs_option_is_set(&set, "out") ? rs_option(&set, "out")->text : NULL;
@@ -140,6 +231,7 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
     rs_sim_init();
     rs_sim_thread_init();
     rs_run run = {.record_trajectory = dir != NULL};
+    rs_robustness_summary *robustness = NULL;
     int status = RS_EXIT_OK;
     if (rs_simulate(scenario, &run) != 0) {
         fprintf(err, "rollsim run: %s: %s\n", scenario->source, run.error);
@@ -148,7 +240,17 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
         const rs_option_value *sets = rs_option(&set, "set");
         cJSON *summary = rs_summary_json(scenario, &run, sets ? sets->items : NULL,
                                          sets ? sets->item_count : 0);
-        if (dir && write_outputs(&out_dir, scenario, &run, units, summary, err) != 0)
+        if (neighbours && !(robustness = malloc(sizeof *robustness))) {
+            fprintf(err, "rollsim run: out of memory\n");
+            status = RS_EXIT_FAILURE;
+        }
+        if (status != RS_EXIT_OK)
+            ;
+        else if (dir && write_outputs(&out_dir, scenario, &run, units, summary, err) != 0)
+            status = RS_EXIT_FAILURE;
+        else if (robustness &&
+                 run_neighbours(&set, scenario, &run, neighbours, (int)threads,
+                                dir ? &out_dir : NULL, robustness, err) != RS_EXIT_OK)
             status = RS_EXIT_FAILURE;
         else if (rs_option_is_set(&set, "plot") &&
                  rs_plot_run_dir(dir, scenario, units, picture_written, &out_dir, err) != 0)
@@ -157,14 +259,18 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
                  rs_report_run_dir(dir, NULL, units, false, &out_dir, NULL, err) != RS_EXIT_OK)
             status = RS_EXIT_FAILURE;
         else if (rs_option_is_set(&set, "json")) {
+            if (robustness) cJSON_AddItemToObject(summary, "robustness",
+                                                  rs_robustness_json(robustness));
             char *text = cJSON_Print(summary);
             fprintf(out, "%s\n", text);
             free(text);
         } else {
             rs_print_run_report(out, scenario, &run, units);
+            if (robustness) rs_print_robustness(out, robustness, units);
         }
         cJSON_Delete(summary);
     }
+    free(robustness);
     if (dir && rs_run_dir_close(&out_dir, status == RS_EXIT_OK, "run", err) != 0)
         status = RS_EXIT_FAILURE;
     rs_run_free(&run);
