@@ -20,6 +20,7 @@
 #include "tools/html_report.h"
 #include "tools/plot.h"
 #include "tools/plot_internal.h"
+#include "tools/robustness.h"
 #include "tools/run_dir.h"
 
 #define THREE_JS_DIR "/usr/share/javascript/three"   /* Debian's libjs-three */
@@ -148,6 +149,7 @@ typedef struct report_job {
     bool impacts_read;
     double *impact_numbers;
     rs_scenario *scenario;
+    rs_robustness_summary *robustness;   /* robustness.json, when the directory has one */
     char geometry_note[1200];
     three_scripts scripts;
     unsigned char *glb;
@@ -163,6 +165,7 @@ static void free_job(report_job *job)
     if (job->impacts_read) rs_plot_table_free(&job->impacts);
     free(job->impact_numbers);
     free(job->scenario);
+    free(job->robustness);
     free_scripts(&job->scripts);
     free(job->glb);
     for (int i = 0; i < job->in.figure_count; i++) free(job->in.figures[i].svg);
@@ -208,6 +211,34 @@ static int read_run(report_job *job, FILE *err)
         return -1;
     }
     return 0;
+}
+
+/* robustness.json of run --robustness N --out DIR, when there is one: its panel. */
+static int read_robustness(report_job *job, FILE *err)
+{
+    char path[4200], message[512];
+    snprintf(path, sizeof path, "%s/robustness.json", job->dir);
+    if (access(path, F_OK) != 0) return 0;
+    errno = 0;
+    char *text = read_whole(path, NULL);
+    if (!text) {
+        fprintf(err, "rollsim report: %s: %s\n", path, strerror(errno ? errno : EIO));
+        return -1;
+    }
+    cJSON *json = cJSON_Parse(text);
+    free(text);
+    int status = -1;
+    if (!(job->robustness = malloc(sizeof *job->robustness)))
+        fprintf(err, "rollsim report: out of memory\n");
+    else if (!json)
+        fprintf(err, "rollsim report: %s: not JSON (expected the summary of 'rollsim run "
+                     "--robustness N --out DIR')\n", path);
+    else if (rs_robustness_from_json(json, job->robustness, message, sizeof message) != 0)
+        fprintf(err, "rollsim report: %s: %s\n", path, message);
+    else
+        status = 0;
+    cJSON_Delete(json);
+    return status;
 }
 
 /* The run's vehicle and ground: summary.json's scenario file with its overrides. Not fatal:
@@ -413,6 +444,7 @@ int rs_report_run_dir(const char *dir, const char *file, rs_unit_system units, b
     job->units = units;
     int status = read_scripts(&job->scripts, err);
     if (status == 0) status = read_run(job, err);
+    if (status == 0) status = read_robustness(job, err);
     if (status == 0) {
         load_geometry(job, err);
         status = make_scratch(job, err);
@@ -427,6 +459,7 @@ int rs_report_run_dir(const char *dir, const char *file, rs_unit_system units, b
         in->impacts = &job->impacts;
         in->impact_numbers = job->impact_numbers;
         in->geometry_note = job->geometry_note[0] ? job->geometry_note : NULL;
+        in->robustness = job->robustness;
         in->units = units;
         in->glb = job->glb;
         in->glb_size = job->glb_size;

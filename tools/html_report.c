@@ -6,6 +6,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "tools/robustness.h"
 #include "tools/run_output.h"
 
 /* ---- escaping -------------------------------------------------------------------------------- */
@@ -472,6 +473,93 @@ static void put_outcome(FILE *out, const rs_report_inputs *in)
     fputs("</table>\n", out);
 }
 
+/* ---- robustness ------------------------------------------------------------------------------ */
+
+/* The quarter-turn counts of the neighbours as bars: one row per count, the run's own marked. */
+static void put_quarter_turn_bars(FILE *out, const rs_robustness_summary *s)
+{
+    enum { BAR_WIDTH = 320, ROW = 18, LABEL = 40 };
+    long largest = 1;
+    int rows = 0;
+    for (int q = 0; q <= s->max_quarter_turns; q++) {
+        if (s->quarter_turns[q] > largest) largest = s->quarter_turns[q];
+        rows += s->quarter_turns[q] > 0;
+    }
+    fprintf(out, "<svg id=\"robustness-histogram\" xmlns=\"http://www.w3.org/2000/svg\" "
+                 "width=\"%d\" height=\"%d\" role=\"img\" aria-label=\"quarter-turns of the "
+                 "neighbours\" font-family=\"sans-serif\" font-size=\"12\">\n",
+            LABEL + BAR_WIDTH + 130, rows * ROW + 4);
+    int row = 0;
+    for (int q = 0; q <= s->max_quarter_turns; q++) {
+        long n = s->quarter_turns[q];
+        if (n == 0) continue;
+        int y = row++ * ROW + 2, width = (int)lround((double)BAR_WIDTH * (double)n / (double)largest);
+        bool own = q == s->run_quarter_turns;
+        fprintf(out, "<text x=\"%d\" y=\"%d\" text-anchor=\"end\">%s%d</text>", LABEL - 6,
+                y + 13, q == RS_ROBUSTNESS_MAX_QUARTER_TURNS ? "&#8805;" : "", q);
+        fprintf(out, "<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" fill=\"%s\"/>", LABEL,
+                y, width > 0 ? width : 1, ROW - 4, own ? "#c8501e" : "#4a78b4");
+        fprintf(out, "<text x=\"%d\" y=\"%d\">%ld (%.0f %%)%s</text>\n", LABEL + width + 6,
+                y + 13, n, s->ran ? 100.0 * (double)n / (double)s->ran : 0.0,
+                own ? " the run itself" : "");
+    }
+    fputs("</svg>\n", out);
+}
+
+static void put_robustness(FILE *out, const rs_report_inputs *in)
+{
+    const rs_robustness_summary *s = in->robustness;
+    if (!s) return;
+    char text[2048];
+    fputs("<h2 id=\"robustness\">Robustness</h2>\n<p id=\"robustness-sentence\">", out);
+    rs_robustness_sentence(text, sizeof text, s, in->units);
+    rs_html_put_text(out, text);
+    fputs("</p>\n", out);
+    if (s->failed > 0) {
+        fprintf(out, "<div class=\"warning\" id=\"robustness-failed\">%ld of the %ld neighbours "
+                     "failed (each a row of robustness.csv with its reason); the first (%ld): ",
+                s->failed, s->neighbours, s->first_failed);
+        rs_html_put_text(out, s->first_failure);
+        fputs("</div>\n", out);
+    }
+    if (s->ran > 0) {
+        fputs("<figure>\n", out);
+        put_quarter_turn_bars(out, s);
+        fprintf(out, "<figcaption>Quarter-turns of the %ld neighbours that ran; the run's own "
+                     "count in orange.</figcaption>\n</figure>\n", s->ran);
+    }
+    fputs("<table class=\"facts\">\n", out);
+    row_start(out, "roll distance, 5-95 % of neighbours", "robustness_roll_distance");
+    put_quantity(out, s->roll_distance[0], RS_PQ_DISTANCE, in->units, 2);
+    fputs(" to ", out);
+    put_quantity(out, s->roll_distance[2], RS_PQ_DISTANCE, in->units, 2);
+    fputs(", median ", out);
+    put_quantity(out, s->roll_distance[1], RS_PQ_DISTANCE, in->units, 2);
+    fputs("</td></tr>\n", out);
+    row_start(out, "average deceleration, 5-95 % of those at rest", "robustness_deceleration");
+    if (s->decelerated > 0)
+        fprintf(out, "%.3f g to %.3f g, median %.3f g", s->deceleration[0], s->deceleration[2],
+                s->deceleration[1]);
+    else fputs("<em>none came to rest</em>", out);
+    fputs("</td></tr>\n", out);
+    row_start(out, "varied (uniform over +-)", "robustness_inputs");
+    for (int k = 0; k < s->input_count; k++) {
+        fputs(k ? "<br>" : "", out);
+        rs_html_put_text(out, s->input[k].key);
+        fprintf(out, ": %.6g%s", s->input[k].nominal, s->input[k].unit[0] ? " " : "");
+        rs_html_put_text(out, s->input[k].unit);
+        fputs(" +-", out);
+        rs_html_put_text(out, s->input[k].spread);
+    }
+    fputs("</td></tr>\n", out);
+    char seed[32];
+    snprintf(seed, sizeof seed, "%lu", s->seed);
+    text_row(out, "seed (from the scenario's name)", "robustness_seed", seed);
+    fputs("</table>\n<p class=\"note\">Every neighbour's settings and outcome: "
+          "robustness.csv (a row's settings given to <code>rollsim run --set</code> repeat "
+          "it).</p>\n", out);
+}
+
 /* ---- the impact table ------------------------------------------------------------------------ */
 
 typedef struct impact_column {
@@ -765,6 +853,7 @@ int rs_report_write_html(FILE *out, const rs_report_inputs *in)
     put_identity(out, in);
     put_vehicle(out, in);
     put_outcome(out, in);
+    put_robustness(out, in);
     put_impacts(out, in);
     int status = put_plan(out, in);
     put_figures(out, in);

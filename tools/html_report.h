@@ -29,6 +29,7 @@ typedef struct rs_report_inputs {
     const double *impact_numbers;       /* its numbers in SI: column c of impact i at
                                          * c * impact count + i (rs_report_impact_numbers) */
     const char *geometry_note;          /* why the vehicle is unknown, or NULL */
+    const struct rs_robustness_summary *robustness;   /* robustness.json, or NULL: no panel */
     rs_unit_system units;
     rs_report_figure figures[RS_REPORT_MAX_FIGURES];
     int figure_count;
