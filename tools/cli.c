@@ -31,6 +31,8 @@ static const subcommand subcommands[] = {
      rs_cmd_fit_impact, rs_help_fit_impact},
     {"analyze", "velocities, forces, energy and impacts (Table 1) of a measured trajectory",
      rs_cmd_analyze, rs_help_analyze},
+    {"compare", "two runs, or a run and a measured trajectory: outcomes, impacts, histories",
+     rs_cmd_compare, rs_help_compare},
 };
 enum { SUBCOMMAND_COUNT = sizeof subcommands / sizeof subcommands[0] };
 

@@ -24,6 +24,14 @@ int rs_cmd_fit_impact(int argc, char **argv, FILE *out, FILE *err);
 void rs_help_fit_impact(FILE *out);
 int rs_cmd_analyze(int argc, char **argv, FILE *out, FILE *err);
 void rs_help_analyze(FILE *out);
+struct rs_pose_sample;
+/* The poses of a trajectory CSV as analyze reads it (t, x, y, z, roll, pitch, yaw with the unit
+ * in each name; trajectory.csv's impact rows left out), roll and yaw unwrapped: *samples
+ * (free it) and *count. 0, or -1 with err naming the file, the line and the column. */
+int rs_read_tracked_trajectory(const char *path, struct rs_pose_sample **samples, int *count,
+                               char *err, size_t errlen);
+int rs_cmd_compare(int argc, char **argv, FILE *out, FILE *err);
+void rs_help_compare(FILE *out);
 
 int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err);
 void rs_help_run(FILE *out);

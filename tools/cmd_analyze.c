@@ -278,6 +278,16 @@ static void unwrap_angles(rs_pose_sample *samples, int count, trajectory_report 
     report->yaw_first_line = first >= 0 ? samples[first].line : 0;
 }
 
+int rs_read_tracked_trajectory(const char *path, rs_pose_sample **samples, int *count, char *err,
+                               size_t errlen)
+{
+    column_spec spec = {0};
+    trajectory_report report;
+    if (read_trajectory(path, &spec, samples, count, &report, err, errlen) != 0) return -1;
+    unwrap_angles(*samples, *count, &report);
+    return 0;
+}
+
 /* ---- the options ----------------------------------------------------------------------- */
 
 static int read_column_spec(const rs_option_set *set, column_spec *spec, FILE *err)
