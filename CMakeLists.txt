@@ -72,6 +72,11 @@ if(ROLLSIM_MPI)
   target_compile_definitions(rollsim_core PUBLIC ROLLSIM_WITH_MPI)
 endif()
 
+# Peers (tools/peers/): the default rollover in other engines, for `rollsim bench --peer`. Apart
+# from the simulator.
+add_library(rollsim_peers STATIC tools/peers/peer.c tools/peers/peer_hull.c tools/peers/peer_ode.c)
+target_link_libraries(rollsim_peers PUBLIC rollsim_core)
+
 # The command line, kept apart from its main() so the tests can drive the subcommands in-process.
 file(GLOB ROLLSIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.c)
 list(REMOVE_ITEM ROLLSIM_CLI_SOURCES ${CMAKE_SOURCE_DIR}/tools/main.c)
