@@ -82,7 +82,7 @@ file(GLOB ROLLSIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.c)
 list(REMOVE_ITEM ROLLSIM_CLI_SOURCES ${CMAKE_SOURCE_DIR}/tools/main.c)
 add_library(rollsim_cli STATIC ${ROLLSIM_CLI_SOURCES})
 target_include_directories(rollsim_cli PUBLIC ${CSV_INCLUDE_DIR})
-target_link_libraries(rollsim_cli PUBLIC rollsim_core ${CSV_LIBRARY} PkgConfig::PLPLOT)
+target_link_libraries(rollsim_cli PUBLIC rollsim_core rollsim_peers ${CSV_LIBRARY} PkgConfig::PLPLOT)
 add_executable(rollsim tools/main.c)
 target_link_libraries(rollsim PRIVATE rollsim_cli)
 

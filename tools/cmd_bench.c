@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include "sim/rollover.h"
+#include "tools/bench_peer.h"
 #include "tools/cli.h"
 #include "tools/run_output.h"
 
@@ -12,17 +13,29 @@ static const rs_option_spec bench_options[] = {
     {"seconds", RS_OPTION_QUANTITY, RS_DIM_TIME, "time to spend (default 3 s)"},
     {"batch", RS_OPTION_FLAG, RS_DIM_NONE,
      "instead: sweep throughput on 1 thread and on all, and a 10,000-sample Monte Carlo"},
+    {"peer", RS_OPTION_TEXT, RS_DIM_NONE,
+     "instead: rollsim against another engine on the same vehicle and release (ode, mujoco)"},
 };
 enum { BENCH_OPTION_COUNT = sizeof bench_options / sizeof bench_options[0] };
 
 void rs_help_bench(FILE *out)
 {
     fprintf(out,
-            "usage: rollsim bench [SCENARIO.yaml] [--runs N | --seconds T] [--set KEY=VALUE ...]\n\n"
+            "usage: rollsim bench [SCENARIO.yaml] [--runs N | --seconds T] [--set KEY=VALUE ...]\n"
+            "                     [--peer NAME | --batch]\n\n"
             "Runs the scenario (default configs/scenarios/j2114-ford-suv.yaml) repeatedly on one\n"
             "thread with file output off and prints full rollovers per second, the time per\n"
             "rollover, and checks that every run gave the same state hash. The runs go in five\n"
-            "batches; the figure is the median batch's, with the best and worst beside it.\n\n");
+            "batches; the figure is the median batch's, with the best and worst beside it.\n\n"
+            "--peer NAME runs the same vehicle from the same release state in another physics\n"
+            "engine as a user of it would build it (one rigid body, the parts as its geoms, a\n"
+            "ground plane, its own contacts, friction and bounce, a 1 ms step): ode (ODE's\n"
+            "dWorldStep) or mujoco (MuJoCo's default solver, a model made from generated XML).\n"
+            "It prints both rates (--runs or --seconds for each), the ratio rollsim/peer, both\n"
+            "outcomes (quarter-turns, rest orientation, roll distance, duration, peak roll rate)\n"
+            "and whether each one's outcome changes with its step halved (docs/performance.md).\n");
+    rs_bench_peer_help(out);
+    fprintf(out, "\n");
     rs_option_value values[BENCH_OPTION_COUNT];
     rs_option_set set = {"bench", bench_options, BENCH_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
@@ -116,9 +129,19 @@ int rs_cmd_bench(int argc, char **argv, FILE *out, FILE *err)
                 budget, BENCH_MAX_SECONDS);
         return RS_EXIT_USAGE;
     }
+    if (rs_option_is_set(&set, "batch") && rs_option_is_set(&set, "peer")) {
+        fprintf(err, "rollsim bench: --batch and --peer: choose one\n");
+        return RS_EXIT_USAGE;
+    }
     if (rs_option_is_set(&set, "batch")) return bench_batch(set.positional[0], out, err);
     rs_scenario *scenario;
     if (rs_load_scenario_option(&set, &scenario, err) != 0) return RS_EXIT_FAILURE;
+    if (rs_option_is_set(&set, "peer")) {
+        int peer_status = rs_bench_peer(scenario, rs_option(&set, "peer")->text, runs, budget,
+                                        out, err);
+        free(scenario);
+        return peer_status;
+    }
     rs_sim_init();
     rs_sim_thread_init();
     rs_run run = {0};
