@@ -73,9 +73,24 @@ if(ROLLSIM_MPI)
 endif()
 
 # Peers (tools/peers/): the default rollover in other engines, for `rollsim bench --peer`. Apart
-# from the simulator.
+# from the simulator; ODE always, MuJoCo when libmujoco-dev is installed (never required).
+option(ROLLSIM_MUJOCO "Build the MuJoCo peer of rollsim bench when libmujoco-dev is found" ON)
 add_library(rollsim_peers STATIC tools/peers/peer.c tools/peers/peer_hull.c tools/peers/peer_ode.c)
 target_link_libraries(rollsim_peers PUBLIC rollsim_core)
+if(ROLLSIM_MUJOCO)
+  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+  find_library(MUJOCO_LIBRARY mujoco)
+endif()
+if(ROLLSIM_MUJOCO AND MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  message(STATUS "MuJoCo found (${MUJOCO_LIBRARY}): rollsim bench --peer mujoco is built in")
+  target_sources(rollsim_peers PRIVATE tools/peers/peer_mujoco.c)
+  target_include_directories(rollsim_peers SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(rollsim_peers PRIVATE ${MUJOCO_LIBRARY})
+  target_compile_definitions(rollsim_peers PUBLIC ROLLSIM_WITH_MUJOCO)
+else()
+  message(STATUS "MuJoCo not built in (apt-get install -y libmujoco-dev for rollsim bench "
+                 "--peer mujoco)")
+endif()
 
 # The command line, kept apart from its main() so the tests can drive the subcommands in-process.
 file(GLOB ROLLSIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.c)
