@@ -1,7 +1,8 @@
 /* rollsim bench --peer NAME: the same vehicle and release state in rollsim and in a peer engine.
  *
  * Both rates are whole rollovers from release to rest (or the time limit) on one thread, in five
- * batches, the median batch's with the best and worst beside it, as plain `rollsim bench`. What a
+ * batches, the median batch's with the best and worst beside it, as plain `rollsim bench`; the
+ * two engines' batches alternate. What a
  * run includes is alike on both sides: rollsim's makes and frees its ODE world, a peer's makes
  * and frees its world (ODE) or data (MuJoCo); what is built once from the scenario (the parsed
  * vehicle; a peer's hull faces or compiled mjModel) is not timed. */
@@ -70,30 +71,54 @@ static int compare_doubles(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Five batches of `runs` rollovers in all, or of budget / 5 seconds each (at least one each). */
-static int measure_rate(rollover_fn rollover, void *context, long runs, double budget,
-                        rate_figures *figures, char *err, size_t errlen)
-{
+/* One engine's timing, batch by batch. */
+typedef struct rate_sampler {
+    rollover_fn rollover;
+    void *context;
     double rates[BATCHES];
-    *figures = (rate_figures){.batches = runs && runs < BATCHES ? (int)runs : BATCHES};
-    for (int batch = 0; batch < figures->batches; batch++) {
-        long in_batch = 0, batch_runs = runs ? (runs + figures->batches - 1 - batch) /
-                                                   figures->batches : 0;
-        double start = now_seconds(), elapsed = 0.0;
-        while (batch_runs ? in_batch < batch_runs
-                          : (in_batch == 0 || elapsed < budget / figures->batches)) {
-            if (rollover(context, err, errlen) != 0) return -1;
-            in_batch++;
-            elapsed = now_seconds() - start;
-        }
-        rates[batch] = elapsed > 0.0 ? in_batch / elapsed : 0.0;
-        figures->rollovers += in_batch;
-        figures->seconds += elapsed;
+    rate_figures figures;
+} rate_sampler;
+
+/* One batch: batch_runs rollovers, or (0) as many as fit in seconds (at least one). */
+static int time_batch(rate_sampler *sampler, int batch, long batch_runs, double seconds,
+                      char *err, size_t errlen)
+{
+    long in_batch = 0;
+    double start = now_seconds(), elapsed = 0.0;
+    while (batch_runs ? in_batch < batch_runs : (in_batch == 0 || elapsed < seconds)) {
+        if (sampler->rollover(sampler->context, err, errlen) != 0) return -1;
+        in_batch++;
+        elapsed = now_seconds() - start;
     }
-    qsort(rates, (size_t)figures->batches, sizeof rates[0], compare_doubles);
-    figures->median = rates[figures->batches / 2];
-    figures->best = rates[figures->batches - 1];
-    figures->worst = rates[0];
+    sampler->rates[batch] = elapsed > 0.0 ? in_batch / elapsed : 0.0;
+    sampler->figures.rollovers += in_batch;
+    sampler->figures.seconds += elapsed;
+    return 0;
+}
+
+static void summarise_rates(rate_sampler *sampler, int batches)
+{
+    rate_figures *f = &sampler->figures;
+    f->batches = batches;
+    qsort(sampler->rates, (size_t)batches, sizeof sampler->rates[0], compare_doubles);
+    f->median = sampler->rates[batches / 2];
+    f->best = sampler->rates[batches - 1];
+    f->worst = sampler->rates[0];
+}
+
+/* Five batches each of `runs` rollovers in all, or of budget / 5 seconds each, the two engines'
+ * batches alternated so that both meet the same machine (its clock, its neighbours). */
+static int measure_rates(rate_sampler samplers[2], long runs, double budget, char *err,
+                         size_t errlen)
+{
+    int batches = runs && runs < BATCHES ? (int)runs : BATCHES;
+    for (int batch = 0; batch < batches; batch++) {
+        long batch_runs = runs ? (runs + batches - 1 - batch) / batches : 0;
+        for (int side = 0; side < 2; side++)
+            if (time_batch(&samplers[side], batch, batch_runs, budget / batches, err, errlen))
+                return -1;
+    }
+    for (int side = 0; side < 2; side++) summarise_rates(&samplers[side], batches);
     return 0;
 }
 
@@ -240,10 +265,10 @@ static int compare_and_report(const rs_scenario *scenario, peer_side *peer, roll
                               long runs, double budget, FILE *out, char *err, size_t errlen)
 {
     const char *name = peer->engine->name;
-    rate_figures own_rate, peer_rate;
-    if (measure_rate(rollsim_rollover, own, runs, budget, &own_rate, err, errlen) != 0 ||
-        measure_rate(peer_rollover, peer, runs, budget, &peer_rate, err, errlen) != 0)
-        return -1;
+    rate_sampler samplers[2] = {{.rollover = rollsim_rollover, .context = own},
+                                {.rollover = peer_rollover, .context = peer}};
+    if (measure_rates(samplers, runs, budget, err, errlen) != 0) return -1;
+    const rate_figures own_rate = samplers[0].figures, peer_rate = samplers[1].figures;
     rs_peer_settings settings = rs_peer_default_settings(scenario);
     fprintf(out, "scenario: %s\n", scenario->name);
     fprintf(out, "peer: %s: %s, %g ms step\n", name, peer->engine->description,
