@@ -138,19 +138,21 @@ typedef struct outcome_measures {
     double total_roll;
     rs_rest_orientation rest_orientation;
     double trip_time, roll_distance, duration, peak_roll_rate;
+    long steps;                   /* to rest (the hold that confirms it not counted) */
 } outcome_measures;
 
 static outcome_measures rollsim_measures(const rs_outcome *o)
 {
     return (outcome_measures){o->end, o->quarter_turns, o->total_roll, o->rest_orientation,
-                              o->trip_time, o->roll_distance, o->duration, o->peak_roll_rate};
+                              o->trip_time, o->roll_distance, o->duration, o->peak_roll_rate,
+                              o->steps};
 }
 
 static outcome_measures peer_measures(const rs_peer_outcome *o)
 {
     return (outcome_measures){o->end, o->quarter_turns, o->total_roll, o->rest_orientation,
                               o->tripped ? o->trip_time : NAN, o->roll_distance, o->duration,
-                              o->peak_roll_rate};
+                              o->peak_roll_rate, o->steps};
 }
 
 static void print_outcomes(FILE *out, const char *peer, double step, const outcome_measures *a,
@@ -172,6 +174,7 @@ static void print_outcomes(FILE *out, const char *peer, double step, const outco
     fprintf(out, "  duration [s]             %-20.3f %.3f\n", a->duration, b->duration);
     fprintf(out, "  peak roll rate [deg/s]   %-20.1f %.1f\n", a->peak_roll_rate * 180.0 / M_PI,
             b->peak_roll_rate * 180.0 / M_PI);
+    fprintf(out, "  steps                    %-20ld %ld\n", a->steps, b->steps);
 }
 
 static double relative_change(double from, double to)
