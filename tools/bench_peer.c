@@ -241,11 +241,11 @@ static int peer_outcome_at(const rs_peer_engine *engine, const rs_scenario *scen
 
 void rs_bench_peer_help(FILE *out)
 {
-    fprintf(out, "Peers built in: %s.%s\n", rs_peer_names(),
+    fprintf(out, "Peers built in: %s%s.\n", rs_peer_names(),
 #ifdef ROLLSIM_WITH_MUJOCO
             ""
 #else
-            " (mujoco: apt-get install -y libmujoco-dev, then configure and build again)"
+            "; for mujoco: apt-get install -y libmujoco-dev, then configure and build again"
 #endif
     );
 }
