@@ -155,26 +155,48 @@ static outcome_measures peer_measures(const rs_peer_outcome *o)
                               o->peak_roll_rate, o->steps};
 }
 
-static void print_outcomes(FILE *out, const char *peer, double step, const outcome_measures *a,
-                           const outcome_measures *b)
+enum { OUTCOME_COLUMNS = 4 };   /* rollsim, rollsim halved, the peer, the peer halved */
+
+static void print_outcome_row(FILE *out, const char *label,
+                              const char *const cells[OUTCOME_COLUMNS])
 {
-    char heading[48];
-    snprintf(heading, sizeof heading, "%s (%g ms step)", peer, 1e3 * step);
-    fprintf(out, "\noutcome                    %-20s %s\n", "rollsim", heading);
-    fprintf(out, "  end                      %-20s %s\n", rs_run_end_name(a->end),
-            rs_run_end_name(b->end));
-    fprintf(out, "  quarter-turns            %-20d %d\n", a->quarter_turns, b->quarter_turns);
-    fprintf(out, "  total roll [deg]         %-20.1f %.1f\n", a->total_roll * 180.0 / M_PI,
-            b->total_roll * 180.0 / M_PI);
-    fprintf(out, "  rest orientation         %-20s %s\n",
-            rs_rest_orientation_name(a->rest_orientation),
-            rs_rest_orientation_name(b->rest_orientation));
-    fprintf(out, "  trip [s]                 %-20.3f %.3f\n", a->trip_time, b->trip_time);
-    fprintf(out, "  roll distance [m]        %-20.2f %.2f\n", a->roll_distance, b->roll_distance);
-    fprintf(out, "  duration [s]             %-20.3f %.3f\n", a->duration, b->duration);
-    fprintf(out, "  peak roll rate [deg/s]   %-20.1f %.1f\n", a->peak_roll_rate * 180.0 / M_PI,
-            b->peak_roll_rate * 180.0 / M_PI);
-    fprintf(out, "  steps                    %-20ld %ld\n", a->steps, b->steps);
+    fprintf(out, "  %-24s", label);
+    for (int c = 0; c < OUTCOME_COLUMNS; c++)   /* no trailing blanks */
+        fprintf(out, c + 1 < OUTCOME_COLUMNS ? " %-17s" : " %s", cells[c]);
+    fprintf(out, "\n");
+}
+
+/* A row of one number per column: format applied to value(column). */
+#define NUMBER_ROW(label, format, expression)                                                 \
+    do {                                                                                      \
+        char text_[OUTCOME_COLUMNS][24];                                                      \
+        const char *cells_[OUTCOME_COLUMNS];                                                  \
+        for (int c = 0; c < OUTCOME_COLUMNS; c++) {                                           \
+            const outcome_measures *m = &columns[c];                                          \
+            snprintf(text_[c], sizeof text_[c], format, expression);                          \
+            cells_[c] = text_[c];                                                             \
+        }                                                                                     \
+        print_outcome_row(out, label, cells_);                                                \
+    } while (0)
+
+static void print_outcomes(FILE *out, const char *const headings[OUTCOME_COLUMNS],
+                           const outcome_measures columns[OUTCOME_COLUMNS])
+{
+    fprintf(out, "\n");
+    print_outcome_row(out, "outcome", headings);
+    const char *cells[OUTCOME_COLUMNS];
+    for (int c = 0; c < OUTCOME_COLUMNS; c++) cells[c] = rs_run_end_name(columns[c].end);
+    print_outcome_row(out, "end", cells);
+    NUMBER_ROW("quarter-turns", "%d", m->quarter_turns);
+    NUMBER_ROW("total roll [deg]", "%.1f", m->total_roll * 180.0 / M_PI);
+    for (int c = 0; c < OUTCOME_COLUMNS; c++)
+        cells[c] = rs_rest_orientation_name(columns[c].rest_orientation);
+    print_outcome_row(out, "rest orientation", cells);
+    NUMBER_ROW("trip [s]", "%.3f", m->trip_time);
+    NUMBER_ROW("roll distance [m]", "%.2f", m->roll_distance);
+    NUMBER_ROW("duration [s]", "%.3f", m->duration);
+    NUMBER_ROW("peak roll rate [deg/s]", "%.1f", m->peak_roll_rate * 180.0 / M_PI);
+    NUMBER_ROW("steps", "%ld", m->steps);
 }
 
 static double relative_change(double from, double to)
@@ -286,13 +308,20 @@ static int compare_and_report(const rs_scenario *scenario, peer_side *peer, roll
             peer_rate.median > 0.0 ? own_rate.median / peer_rate.median : INFINITY);
     outcome_measures own_outcome = rollsim_measures(&own->run.outcome);
     outcome_measures peer_outcome = peer_measures(&peer->outcome);
-    print_outcomes(out, name, settings.step, &own_outcome, &peer_outcome);
     outcome_measures own_halved, peer_halved;
     rs_peer_outcome halved;
     if (rollsim_halved(scenario, &own_halved, err, errlen) != 0 ||
         peer_outcome_at(peer->engine, scenario, 0.5 * settings.step, &halved, err, errlen) != 0)
         return -1;
     peer_halved = peer_measures(&halved);
+    char peer_heading[2][32];
+    snprintf(peer_heading[0], sizeof peer_heading[0], "%s %g ms", name, 1e3 * settings.step);
+    snprintf(peer_heading[1], sizeof peer_heading[1], "%s %g ms", name, 0.5e3 * settings.step);
+    const char *const headings[OUTCOME_COLUMNS] = {"rollsim", "rollsim halved", peer_heading[0],
+                                                   peer_heading[1]};
+    const outcome_measures columns[OUTCOME_COLUMNS] = {own_outcome, own_halved, peer_outcome,
+                                                       peer_halved};
+    print_outcomes(out, headings, columns);
     fprintf(out, "\nconvergence, step halved (unchanged: the same end, quarter-turns and rest "
             "orientation, roll distance and duration within %g %%):\n", 100 * CONVERGED_FRACTION);
     char label[96];
