@@ -9,13 +9,13 @@
  * and a bounce of the part's restitution; then dWorldStep (the direct LCP solver, deterministic)
  * with gravity on. ODE's defaults otherwise: ERP 0.2, CFM 1e-5, gyroscopic term on, a 1 mm
  * surface layer so resting contacts do not chatter (the value of ODE's own demos). */
+#include <math.h>
 #include <ode/ode.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/vec3.h"
 #include "tools/peers/peer.h"
 #include "tools/peers/peer_hull.h"
 
