@@ -19,6 +19,14 @@
 
 #include "tools/plot_internal.h"
 
+/* Fontconfig (under PLplot's cairo, for the report's figures) keeps its caches to the end of the
+ * process: not rollsim's leak (tools/lsan.supp). */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libfontconfig.so\n";
+}
+
 #define SCENARIO ROLLSIM_CONFIGS "/scenarios/j2114-ford-suv.yaml"
 #define VEHICLE ROLLSIM_CONFIGS "/vehicles/ford-explorer-1998.yaml"
 #define NEIGHBOURS "24"
