@@ -535,23 +535,52 @@ static double solid_clearance(posed_piece *pc, const posed_part *pp)
     return gjk_lower_bound(pc, pp, best);
 }
 
+static double posed_piece_clearance(const rs_ground_piece *piece, const posed_part *pp)
+{
+    if (piece->shape == RS_GROUND_PLANE) return plane_clearance(piece, pp);
+    posed_piece pc;
+    pose_piece(&pc, piece);
+    return solid_clearance(&pc, pp);
+}
+
 double rs_ground_clearance(const rs_ground *ground, const rs_part *part, const rs_part_pose *pose)
 {
     posed_part pp;
     pose_part(&pp, part, pose, ground);
     double clearance = INFINITY;
     for (int i = 0; i < ground->piece_count; i++) {
-        const rs_ground_piece *piece = &ground->pieces[i];
-        if (piece->shape == RS_GROUND_PLANE) {
-            double d = plane_clearance(piece, &pp);
-            if (d < clearance) clearance = d;
-        } else {
-            posed_piece pc;
-            pose_piece(&pc, piece);
-            clearance = fmin(clearance, solid_clearance(&pc, &pp));
-        }
+        double d = posed_piece_clearance(&ground->pieces[i], &pp);
+        if (d < clearance) clearance = d;
     }
     return clearance;
+}
+
+double rs_ground_piece_clearance(const rs_ground *ground, int piece, const rs_part *part,
+                                 const rs_part_pose *pose)
+{
+    if (piece < 0 || piece >= ground->piece_count) return INFINITY;
+    posed_part pp;
+    pose_part(&pp, part, pose, ground);
+    return posed_piece_clearance(&ground->pieces[piece], &pp);
+}
+
+void rs_ground_face_plane(const rs_ground *ground, int piece, const double normal[3],
+                          rs_ground_piece *plane)
+{
+    const rs_ground_piece *gp = &ground->pieces[piece];
+    *plane = *gp;
+    if (gp->shape == RS_GROUND_PLANE) return;
+    rs_ground_face faces[RS_GROUND_MAX_FACES];
+    int count = rs_ground_piece_faces(gp, faces, RS_GROUND_MAX_FACES), best = -1;
+    double best_dot = -INFINITY;
+    for (int f = 0; f < count; f++) {
+        double d = dot3(faces[f].normal, normal);
+        if (d > best_dot) best_dot = d, best = f;
+    }
+    if (best < 0) return;
+    plane->shape = RS_GROUND_PLANE;
+    memcpy(plane->normal, faces[best].normal, sizeof plane->normal);
+    plane->offset = faces[best].offset;
 }
 
 static bool plane_contact(const rs_ground_piece *piece, const posed_part *pp,
@@ -688,6 +717,15 @@ static double point_depth(const rs_ground_piece *piece, const rs_ground_face *fa
     for (int f = 0; f < face_count; f++)
         depth = fmin(depth, faces[f].offset - dot3(faces[f].normal, p));
     return depth;
+}
+
+double rs_ground_point_depth(const rs_ground *ground, int piece, const double point[3])
+{
+    if (piece < 0 || piece >= ground->piece_count) return -INFINITY;
+    const rs_ground_piece *gp = &ground->pieces[piece];
+    rs_ground_face faces[RS_GROUND_MAX_FACES];
+    int face_count = rs_ground_piece_faces(gp, faces, RS_GROUND_MAX_FACES);
+    return point_depth(gp, faces, face_count, point);
 }
 
 int rs_ground_part_patch(const rs_ground *ground, int piece, const rs_part *part,

@@ -79,6 +79,20 @@ void rs_ground_default(rs_ground *ground);
  * hulls the distance between bounding spheres (or exact, if cheaply known). <= 0 when touching. */
 double rs_ground_clearance(const rs_ground *ground, const rs_part *part, const rs_part_pose *pose);
 
+/* The same for one piece (the ground's clearance is the least of its pieces'). */
+double rs_ground_piece_clearance(const rs_ground *ground, int piece, const rs_part *part,
+                                 const rs_part_pose *pose);
+
+/* The plane of piece `piece`'s face whose outward normal is nearest `normal` (a contact's normal
+ * on it), as a plane piece (its name and surface kept): the piece itself for a plane. A part on a
+ * flat face of a box or hull then meets the same ground as on a plane of that face. */
+void rs_ground_face_plane(const rs_ground *ground, int piece, const double normal[3],
+                          rs_ground_piece *plane);
+
+/* How deep a world point lies inside piece `piece` (to its nearest face along that face's
+ * normal); <= 0 outside. */
+double rs_ground_point_depth(const rs_ground *ground, int piece, const double point[3]);
+
 /* Whether the part overlaps the ground; when it does, the deepest contact over all pieces. */
 bool rs_ground_part_contact(const rs_ground *ground, const rs_part *part,
                             const rs_part_pose *pose, rs_ground_contact *contact);

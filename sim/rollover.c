@@ -572,10 +572,20 @@ typedef struct penetration_extent {
     unsigned parts;                  /* bit i: part i cuts the plane */
 } penetration_extent;
 
+/* The ground surface an impact's region is measured against: the plane of the face touched,
+ * and, for a face of a box or hull, that solid (solid >= 0), inside which a point must lie to
+ * count (a curb's face plane runs on above the curb). */
+typedef struct face_surface {
+    const rs_ground_piece *plane;
+    const rs_ground *ground;
+    int solid;                       /* the piece, or -1 for a plane */
+} face_surface;
+
 static void add_part_penetration(const rs_vehicle *v, int index, const rs_part_pose *pose,
-                                 const rs_ground_piece *plane, const double l[3],
+                                 const face_surface *face, const double l[3],
                                  const double t[3], penetration_extent *ext)
 {
+    const rs_ground_piece *plane = face->plane;
     const rs_part *part = &v->parts[index];
     double local[MAX_OUTLINE][3], world[MAX_OUTLINE][3], depth[MAX_OUTLINE];
     int n = rs_part_points(part, local, MAX_OUTLINE), inside = 0;
@@ -584,6 +594,9 @@ static void add_part_penetration(const rs_vehicle *v, int index, const rs_part_p
         rs_rotate(pose->rotation, local[i], w);
         rs_scale_add(pose->position, 1.0, w, world[i]);
         depth[i] = plane->offset - rs_dot(plane->normal, world[i]);
+        if (depth[i] > 0.0 && face->solid >= 0 &&
+            !(rs_ground_point_depth(face->ground, face->solid, world[i]) > 0.0))
+            depth[i] = 0.0;   /* beside the solid: not in its contact */
         if (depth[i] <= 0.0) continue;
         double tc = rs_dot(world[i], t);
         ext->t_min = rs_min(ext->t_min, tc);
@@ -612,13 +625,14 @@ static void add_part_penetration(const rs_vehicle *v, int index, const rs_part_p
 /* The middle of the region where the whole vehicle cuts the plane in this pose, on the plane:
  * one side's parts in a rolling impact, both sides' in a flat landing. */
 static bool middle_of_penetration(const rs_vehicle *v, const rs_part_pose *pose,
-                                  const rs_ground_piece *plane, const double l[3],
+                                  const face_surface *face, const double l[3],
                                   const double t[3], rs_point_rule rule, double point[3],
                                   unsigned *parts)
 {
+    const rs_ground_piece *plane = face->plane;
     penetration_extent ext = {INFINITY, -INFINITY, 0.0, 0, 0.0, 0.0, 0u};
     for (int i = 0; i < v->part_count; i++)
-        add_part_penetration(v, i, pose, plane, l, t, &ext);
+        add_part_penetration(v, i, pose, face, l, t, &ext);
     if (ext.inside == 0) return false;
     *parts = ext.parts;
     double tm = rule == RS_POINT_PRESSURE ? ext.depth_t_sum / ext.depth_sum
@@ -651,11 +665,19 @@ static int representative_geometry(const run_context *c, int part, const rs_body
     ballistic_pose(c, s, delay, &pose);
     memcpy(g->cg, pose.position, sizeof g->cg);
     const rs_part *p = &c->sc->vehicle.parts[part];
-    const rs_ground_piece *piece = &c->sc->ground.pieces[touch->piece];
+    /* The plane of the face touched: the piece itself for a plane, so that a flat face of a box
+     * or hull gives the geometry a plane there would. */
+    rs_ground_piece face;
+    rs_ground_face_plane(&c->sc->ground, touch->piece, touch->normal, &face);
+    if (face.shape == RS_GROUND_PLANE) memcpy(g->normal, face.normal, sizeof g->normal);
+    if (roll_plane(R, g->normal, g->roll_axis, g->direction) != 0) return -1;
     g->parts = 1u << part;
     unsigned region = 0u;
-    if (c->set->point_rule != RS_POINT_DEEPEST && piece->shape == RS_GROUND_PLANE &&
-        middle_of_penetration(&c->sc->vehicle, &pose, piece, g->roll_axis, g->direction,
+    const rs_ground_piece *piece = &c->sc->ground.pieces[touch->piece];
+    face_surface surface = {&face, &c->sc->ground,
+                            piece->shape == RS_GROUND_PLANE ? -1 : touch->piece};
+    if (c->set->point_rule != RS_POINT_DEEPEST && face.shape == RS_GROUND_PLANE &&
+        middle_of_penetration(&c->sc->vehicle, &pose, &surface, g->roll_axis, g->direction,
                               c->set->point_rule, g->point, &region)) {
         g->parts |= region;
         return 0;
@@ -961,6 +983,15 @@ static int part_contact_points(const run_context *c, int part, const rs_part_pos
         const rs_ground_piece *piece = &ground->pieces[k];
         double points[MAX_OUTLINE][3], depths[MAX_OUTLINE];
         int n = 0;
+        /* On a box or hull, the face the part touches, as a plane: a wheel on a flat face gets
+         * the points it would get on a plane there, and every point that face's normal. */
+        rs_ground_piece face;
+        if (piece->shape != RS_GROUND_PLANE) {
+            rs_ground_contact gc;
+            if (!rs_ground_piece_contact(ground, k, p, pose, &gc)) continue;
+            rs_ground_face_plane(ground, k, gc.normal, &face);
+            piece = &face;
+        }
         if (piece->shape == RS_GROUND_PLANE && p->shape == RS_SHAPE_CYLINDER) {
             double rims[2][3];
             n = wheel_points(p, pose, piece->normal, rims);
@@ -982,12 +1013,7 @@ static int part_contact_points(const run_context *c, int part, const rs_part_pos
         for (int i = 0; i < n && count < max; i++) {
             contact_point *cp = &out[count++];
             memcpy(cp->position, points[i], sizeof cp->position);
-            memcpy(cp->normal, piece->normal, sizeof cp->normal);
-            if (piece->shape != RS_GROUND_PLANE) {   /* this piece's normal, not another's */
-                rs_ground_contact gc;
-                if (rs_ground_piece_contact(ground, k, p, pose, &gc))
-                    memcpy(cp->normal, gc.normal, sizeof cp->normal);
-            }
+            memcpy(cp->normal, piece->normal, sizeof cp->normal);   /* this piece's (face's) */
             cp->depth = depths[i];
             cp->part = part;
             cp->piece = k;
@@ -1470,19 +1496,41 @@ static int start(run_context *c, rs_body_state *s)
     return 0;
 }
 
+/* The least time in which any point of the vehicle could reach ground piece k from s, over a
+ * step of up to `longest`: its clearance (a lower bound) over a bound on the closing speed. For
+ * a level plane that speed is the CG's fall, the roll's reach and gravity's gain; for any other
+ * piece, which may lie in any direction, the CG's whole speed instead of its fall. */
+static double time_to_reach(run_context *c, const rs_body_state *s, int k, double longest)
+{
+    const rs_ground_piece *piece = &c->sc->ground.pieces[k];
+    double reach = c->sc->vehicle.bound_radius * rs_norm(s->angular_velocity);
+    bool level = piece->shape == RS_GROUND_PLANE && piece->normal[2] >= 1.0;
+    double approach = level ? fmax(0.0, -s->velocity[2]) : rs_norm(s->velocity);
+    double closing = approach + reach + c->gravity * longest;
+    double clear = INFINITY;
+    if (c->sc->ground.piece_count == 1) {
+        clear = min_clearance(c, s);
+    } else {
+        rs_part_pose pose;
+        pose_of(s, &pose);
+        for (int i = 0; i < c->sc->vehicle.part_count; i++)
+            clear = fmin(clear, rs_ground_piece_clearance(&c->sc->ground, k, &c->sc->vehicle.parts[i],
+                                                          &pose));
+    }
+    return clear <= 0.0 ? 0.0 : clear / fmax(closing, 1e-9);
+}
+
 /* Far from the ground, longer steps cannot miss a touchdown: no point of the vehicle can close
- * its clearance in a step of up to four flight steps that its speed bound allows. Near it, the
- * flight step, and the bisection finds the touch. */
+ * its clearance to any piece in a step of up to four flight steps that its speed bound allows
+ * (time_to_reach). Near it, the flight step, and the bisection finds the touch. A piece the
+ * vehicle never comes near leaves the steps as they are without it. */
 static double flight_step_size(run_context *c, const rs_body_state *s)
 {
-    double h = c->set->flight_step, longest = 4.0 * h;
-    double reach = c->sc->vehicle.bound_radius * rs_norm(s->angular_velocity);
-    double closing = fmax(0.0, -s->velocity[2]) + reach + c->gravity * longest;
-    double clear = min_clearance(c, s);
-    if (clear <= 0.0 || c->sc->ground.piece_count != 1 ||
-        c->sc->ground.pieces[0].shape != RS_GROUND_PLANE || c->sc->ground.pieces[0].normal[2] < 1.0)
-        return h;   /* only for the flat ground the bound above is written for */
-    return fmin(longest, fmax(h, clear / fmax(closing, 1e-9)));
+    double h = c->set->flight_step, longest = 4.0 * h, soonest = INFINITY;
+    if (min_clearance(c, s) <= 0.0) return h;
+    for (int k = 0; k < c->sc->ground.piece_count && soonest > h; k++)
+        soonest = fmin(soonest, time_to_reach(c, s, k, longest));
+    return fmin(longest, fmax(h, soonest));
 }
 
 /* The deepest overlap of any part with the ground over the run, after every step. */

@@ -363,6 +363,46 @@ static void drop_to_rest(double roll_deg, rs_rest_orientation expected)
     free(sc);
 }
 
+/* One ground, one answer (issue 11): the default rollover on level ground gives the same
+ * quarter-turns and rest, and a roll distance within 1 %, whether the ground is the plane, a box
+ * or a hull slab whose top is at z = 0, or a ditch 500 m away (whose road is a hull): a flat face
+ * of a solid is met as the plane of that face (rs_ground_face_plane). Before, the solids gave 8
+ * quarter-turns and ran to max_time rocking on a wheel. */
+static void test_flat_ground_of_any_shape_gives_one_answer(void **state)
+{
+    (void)state;
+    static const char *const grounds[] = {
+        "ground.pieces=[{name: slab, type: box, center: [0, 0, -1 m], "
+        "half_extents: [200 m, 200 m, 1 m]}]",
+        "ground.pieces=[{name: slab, type: hull, vertices: [[-200 m, -200 m, 0], "
+        "[200 m, -200 m, 0], [200 m, 200 m, 0], [-200 m, 200 m, 0], [-200 m, -200 m, -1 m], "
+        "[200 m, -200 m, -1 m], [200 m, 200 m, -1 m], [-200 m, 200 m, -1 m]]}]",
+        "ground.pieces=[{name: v, type: ditch, y: 500 m, depth: 1 m, foreslope: 3}]"};
+    rs_scenario *plane = default_scenario(NULL, 0);
+    rs_run reference = {0};
+    simulate_ok(plane, &reference);
+    for (int k = 0; k < 3; k++) {
+        rs_scenario *sc = default_scenario(&grounds[k], 1);
+        rs_run run = {0};
+        simulate_ok(sc, &run);
+        print_message("%s: %d quarter-turns, %s, %.3f m (plane: %d, %s, %.3f m)\n",
+                      sc->ground.pieces[0].name, run.outcome.quarter_turns,
+                      rs_rest_orientation_name(run.outcome.rest_orientation),
+                      run.outcome.roll_distance, reference.outcome.quarter_turns,
+                      rs_rest_orientation_name(reference.outcome.rest_orientation),
+                      reference.outcome.roll_distance);
+        assert_int_equal(run.outcome.end, RS_END_REST);
+        assert_int_equal(run.outcome.quarter_turns, reference.outcome.quarter_turns);
+        assert_int_equal(run.outcome.rest_orientation, reference.outcome.rest_orientation);
+        assert_close(run.outcome.roll_distance, reference.outcome.roll_distance,
+                     0.01 * reference.outcome.roll_distance);
+        rs_run_free(&run);
+        free(sc);
+    }
+    rs_run_free(&reference);
+    free(plane);
+}
+
 static void test_drops_come_to_rest(void **state)
 {
     (void)state;
@@ -784,6 +824,7 @@ int main(void)
         cmocka_unit_test(test_convergence),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_drops_come_to_rest),
+        cmocka_unit_test(test_flat_ground_of_any_shape_gives_one_answer),
         cmocka_unit_test(test_impulse_profiles_and_crush),
         cmocka_unit_test(test_rest_overlap_is_reported),
         cmocka_unit_test(test_curb_trip),

@@ -3,7 +3,8 @@
 #   rollsim run configs/scenarios/curb-trip-sedan.yaml
 # The state is an example for the tool, not a reconstruction of a crash.
 # What it gives: the driver's side tires strike the curb face at 22 mph, the car trips and
-# rolls 2 quarter-turns onto its roof. Without the sedan's sills (--set
+# rolls 3 quarter-turns onto its passenger side, back on the road side of the curb (it bounces
+# off the curb face: issue 9's open item). Without the sedan's sills (--set
 # vehicle.template.rocker_height=0) its lower body, a box as wide as the car down to its
 # 0.14 m ground clearance, strikes the curb before the tires and it does not roll at 25 mph.
 
