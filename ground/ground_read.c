@@ -45,6 +45,7 @@
 #include <string.h>
 
 #include "ground/ground_internal.h"
+#include "sim/domain.h"
 
 #define CONVENIENCE_EXTENT 1000.0   /* m: how far a curb or a ditch runs by default */
 
@@ -195,10 +196,22 @@ static rs_ground_piece *add_piece(rs_config_reader *reader, const rs_config_node
     return piece;
 }
 
-static void finish_piece(rs_ground_piece *piece)
+/* Its bounding sphere; and the piece within RS_MAX_GROUND_EXTENT of the origin, so that libccd
+ * never sees a shape it cannot take (a box 1e6 m across loses all precision at the vehicle). */
+static void finish_piece(rs_config_reader *reader, const rs_config_node *item,
+                         rs_ground_piece *piece)
 {
-    if (piece->shape != RS_GROUND_PLANE)
+    if (reader->failed)
+        return;
+    double reach = fabs(piece->offset);
+    if (piece->shape != RS_GROUND_PLANE) {
         rs_ground_piece_sphere(piece, piece->bound_center, &piece->bound_radius);
+        reach = sqrt(dot3(piece->bound_center, piece->bound_center)) + piece->bound_radius;
+    }
+    if (!(reach <= RS_MAX_GROUND_EXTENT && fabs(piece->yaw) <= 1e3))
+        rs_config_fail(reader, item, "ground piece '%s' reaches %g m from the origin, expected "
+                       "at most %g m (RS_MAX_GROUND_EXTENT: docs/reliability.md)", piece->name,
+                       reach, RS_MAX_GROUND_EXTENT);
 }
 
 static void read_plane(rs_config_reader *reader, const rs_config_node *item,
@@ -382,7 +395,7 @@ static void read_ditch(rs_config_reader *reader, const rs_config_node *item, rs_
     if (!piece)
         return;
     set_prism(piece, (const double (*)[2])near, 4, x_lo, x_hi);
-    finish_piece(piece);
+    finish_piece(reader, item, piece);
 
     snprintf(piece_name, sizeof piece_name, "%s.bottom", name);
     piece = add_piece(reader, item, ground, piece_name, RS_GROUND_PLANE, surface);
@@ -396,7 +409,7 @@ static void read_ditch(rs_config_reader *reader, const rs_config_node *item, rs_
     if (!piece)
         return;
     set_prism(piece, (const double (*)[2])far, 4, x_lo, x_hi);
-    finish_piece(piece);
+    finish_piece(reader, item, piece);
 }
 
 enum piece_type { TYPE_PLANE, TYPE_BOX, TYPE_HULL, TYPE_CURB, TYPE_DITCH };
@@ -451,7 +464,7 @@ static void read_piece(rs_config_reader *reader, const rs_config_node *item, int
         read_curb(reader, item, piece);
         break;
     }
-    finish_piece(piece);
+    finish_piece(reader, item, piece);
 }
 
 static void read_pieces(rs_config_reader *reader, const rs_config_node *section,

@@ -36,7 +36,8 @@ static void run_job(const rs_scenario_source *source, const rs_batch_assignments
                           sizeof result->error) != 0)
         return;
     if (rs_simulate(scenario, run) != 0) {
-        snprintf(result->error, sizeof result->error, "%s", run->error);
+        snprintf(result->error, sizeof result->error, "%.*s", (int)sizeof result->error - 1,
+                 run->error);
         return;
     }
     keep_run(run, result);

@@ -15,6 +15,8 @@
  * its impulses are applied at the touchdown instant. */
 #include "sim/rollover.h"
 
+#include "sim/domain.h"
+
 #include <ode/ode.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -89,8 +91,8 @@ const char *rs_rest_orientation_name(rs_rest_orientation o)
 
 const char *rs_run_end_name(rs_run_end end)
 {
-    static const char *const names[] = {"rest", "max_time", "max_impacts"};
-    return (end >= RS_END_REST && end <= RS_END_MAX_IMPACTS) ? names[end] : "?";
+    static const char *const names[] = {"rest", "max_time", "max_impacts", "step_limit"};
+    return (end >= RS_END_REST && end <= RS_END_STEP_LIMIT) ? names[end] : "?";
 }
 
 /* ODE reports an LCP it could not solve exactly as a message and carries on with its best
@@ -1361,10 +1363,13 @@ static void reset_run(rs_run *run)
     run->error[0] = '\0';
 }
 
+static int check_state(run_context *c, const rs_body_state *s);
+
 static int start(run_context *c, rs_body_state *s)
 {
     rs_run *run = c->run;
     if (rs_release_state(c->sc, s, run->error, sizeof run->error) != 0) return -1;
+    if (check_state(c, s) != 0) return -1;   /* before ODE sees it */
     set_state(c, s);
     rs_ground_contact touch;
     int part = deepest_overlap(c, s, &touch);
@@ -1505,6 +1510,39 @@ static bool advance_in_contact(run_context *c, rs_body_state *s, double *rest_ti
     return *rest_timer >= c->set->rest_hold;
 }
 
+static bool all_finite(const double *values, int count)
+{
+    for (int i = 0; i < count; i++)
+        if (!isfinite(values[i])) return false;
+    return true;
+}
+
+/* After each step: a state ODE can go on from, finite and within sim/domain.h's speeds, rates
+ * and distances. Else the run ends with an error naming the time, the state and the settings to
+ * suspect. Only reads the state: the physics is unchanged. */
+static int check_state(run_context *c, const rs_body_state *s)
+{
+    double speed = rs_norm(s->velocity), rate = rs_norm(s->angular_velocity);
+    double distance = rs_norm(s->position);
+    bool finite = isfinite(s->time) && all_finite(s->position, 3) &&
+                  all_finite(s->velocity, 3) && all_finite(s->angular_velocity, 3) &&
+                  all_finite(s->orientation, 4);
+    if (finite && speed <= RS_MAX_STATE_SPEED && rate <= RS_MAX_STATE_RATE &&
+        distance <= RS_MAX_STATE_DISTANCE)
+        return 0;
+    snprintf(c->run->error, sizeof c->run->error,
+             "the state left its domain at t = %.6g s (step %d): position [%.4g, %.4g, %.4g] m, "
+             "velocity [%.4g, %.4g, %.4g] m/s, angular velocity [%.4g, %.4g, %.4g] rad/s "
+             "(expected finite, within %g m/s, %g rad/s and %g m: docs/reliability.md); suspect "
+             "settings.flight_step, settings.contact_step, settings.contact_stiffness, "
+             "settings.contact_damping and the vehicle's mass and inertia",
+             s->time, c->run->outcome.steps, s->position[0], s->position[1], s->position[2],
+             s->velocity[0], s->velocity[1], s->velocity[2], s->angular_velocity[0],
+             s->angular_velocity[1], s->angular_velocity[2], RS_MAX_STATE_SPEED,
+             RS_MAX_STATE_RATE, RS_MAX_STATE_DISTANCE);
+    return -1;
+}
+
 int rs_simulate(const rs_scenario *scenario, rs_run *run)
 {
     reset_run(run);
@@ -1518,8 +1556,12 @@ int rs_simulate(const rs_scenario *scenario, rs_run *run)
     while (status == 0) {
         if (s.time >= c.set->max_time) { end = RS_END_MAX_TIME; break; }
         if (run->impact_count >= c.set->max_impacts) { end = RS_END_MAX_IMPACTS; break; }
+        if (run->outcome.steps >= c.set->max_steps) { end = RS_END_STEP_LIMIT; break; }
+        bool at_rest = false;
         if (c.mode == MODE_FLIGHT) advance_in_flight(&c, &s);
-        else if (advance_in_contact(&c, &s, &rest_timer)) {
+        else at_rest = advance_in_contact(&c, &s, &rest_timer);
+        if ((status = check_state(&c, &s)) != 0) break;
+        if (at_rest) {
             /* Rest is when the vehicle stopped; the hold only confirmed it. */
             s = c.settled;
             c.roll = c.settled_roll;

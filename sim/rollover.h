@@ -74,7 +74,8 @@ typedef enum rs_rest_orientation {
 const char *rs_rest_orientation_name(rs_rest_orientation o);
 
 typedef enum rs_run_end {
-    RS_END_REST = 0, RS_END_MAX_TIME, RS_END_MAX_IMPACTS
+    RS_END_REST = 0, RS_END_MAX_TIME, RS_END_MAX_IMPACTS,
+    RS_END_STEP_LIMIT                /* settings.max_steps steps taken, not at rest */
 } rs_run_end;
 const char *rs_run_end_name(rs_run_end end);
 
@@ -122,7 +123,7 @@ typedef struct rs_run {
     rs_trajectory_sample *samples;
     int sample_count, sample_capacity;
     rs_outcome outcome;
-    char error[256];
+    char error[512];
 } rs_run;
 
 /* The roll angle of an orientation (world from vehicle, row-major), rad in (-pi, pi]: the angle

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sim/domain.h"
 #include "sim/error.h"
 
 rs_sim_settings rs_default_sim_settings(void)
@@ -44,11 +45,13 @@ rs_sim_settings rs_default_sim_settings(void)
     s.max_time = 30.0;
     s.max_impacts = 200;
     s.trajectory_rate = 1000.0;
+    s.max_steps = RS_DEFAULT_MAX_STEPS;
     return s;
 }
 
+/* [x, y, z], each component and the magnitude at most `limit`. */
 static void read_vec3(rs_config_reader *rd, const rs_config_node *map, const char *key,
-                      rs_dimension dim, double out[3], bool required)
+                      rs_dimension dim, double out[3], bool required, double limit)
 {
     const rs_config_node *seq = rs_config_get(rd, map, key, RS_CONFIG_SEQUENCE, required);
     if (!seq || rd->failed) return;
@@ -57,18 +60,28 @@ static void read_vec3(rs_config_reader *rd, const rs_config_node *map, const cha
         return;
     }
     for (int i = 0; i < 3; i++) out[i] = rs_config_node_quantity(rd, rs_config_item(seq, i), dim);
+    double magnitude = sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2]);
+    if (!rd->failed && !(magnitude <= limit)) {
+        char bound[64];
+        snprintf(bound, sizeof bound, "%g %s", rs_to_output(limit, dim, RS_UNITS_SI),
+                 rs_output_unit(dim, RS_UNITS_SI));
+        rs_config_fail(rd, seq, "[%g, %g, %g] (SI) is out of range, expected a magnitude of at "
+                       "most %s (docs/reliability.md)", out[0], out[1], out[2], bound);
+    }
 }
 
 static void read_dolly(rs_config_reader *rd, const rs_config_node *launch, rs_dolly_launch *d)
 {
     static const char *const sides[] = {"driver", "passenger", NULL};
-    d->speed = rs_config_positive(rd, launch, "speed", RS_DIM_SPEED, 0.0, true);
+    d->speed = rs_config_quantity_in(rd, launch, "speed", RS_DIM_SPEED, 0.0, true, 1e-3,
+                                     RS_MAX_SPEED);
     d->platform_angle = rs_config_quantity_in(rd, launch, "platform_angle", RS_DIM_ANGLE,
                                               23.0 * M_PI / 180.0, false, 0.0, M_PI / 3.0);
-    d->flange_height = rs_config_positive(rd, launch, "flange_height", RS_DIM_LENGTH,
-                                          9.0 * 0.0254, false);
-    d->deceleration = rs_config_positive(rd, launch, "deceleration", RS_DIM_ACCELERATION,
-                                         20.0 * RS_STANDARD_GRAVITY, false);
+    d->flange_height = rs_config_quantity_in(rd, launch, "flange_height", RS_DIM_LENGTH,
+                                             9.0 * 0.0254, false, 1e-3, RS_MAX_FLANGE_HEIGHT);
+    d->deceleration = rs_config_quantity_in(rd, launch, "deceleration", RS_DIM_ACCELERATION,
+                                            20.0 * RS_STANDARD_GRAVITY, false, 0.1,
+                                            RS_MAX_DECELERATION);
     d->trip_friction = rs_config_quantity_in(rd, launch, "trip_friction", RS_DIM_NONE, 0.8, false,
                                              0.0, 3.0);
     d->leading_side = (rs_leading_side)rs_config_choice(rd, launch, "leading_side", sides, 0, false);
@@ -76,13 +89,16 @@ static void read_dolly(rs_config_reader *rd, const rs_config_node *launch, rs_do
 
 static void read_initial(rs_config_reader *rd, const rs_config_node *init, rs_initial_state *s)
 {
-    read_vec3(rd, init, "position", RS_DIM_LENGTH, s->position, true);
-    s->roll = rs_config_quantity(rd, init, "roll", RS_DIM_ANGLE, 0.0, false);
+    read_vec3(rd, init, "position", RS_DIM_LENGTH, s->position, true, RS_MAX_GROUND_EXTENT);
+    s->roll = rs_config_quantity_in(rd, init, "roll", RS_DIM_ANGLE, 0.0, false, -RS_MAX_ANGLE,
+                                    RS_MAX_ANGLE);
     s->pitch = rs_config_quantity_in(rd, init, "pitch", RS_DIM_ANGLE, 0.0, false, -M_PI / 2,
                                      M_PI / 2);
-    s->yaw = rs_config_quantity(rd, init, "yaw", RS_DIM_ANGLE, 0.0, false);
-    read_vec3(rd, init, "velocity", RS_DIM_SPEED, s->velocity, true);
-    read_vec3(rd, init, "body_rates", RS_DIM_ANGULAR_RATE, s->body_rates, false);
+    s->yaw = rs_config_quantity_in(rd, init, "yaw", RS_DIM_ANGLE, 0.0, false, -RS_MAX_ANGLE,
+                                   RS_MAX_ANGLE);
+    read_vec3(rd, init, "velocity", RS_DIM_SPEED, s->velocity, true, RS_MAX_SPEED);
+    read_vec3(rd, init, "body_rates", RS_DIM_ANGULAR_RATE, s->body_rates, false,
+              RS_MAX_BODY_RATE);
 }
 
 static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_sim_settings *s)
@@ -115,10 +131,12 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
                                                        false, 0.0, 10.0);
     s->contact_margin = rs_config_quantity_in(rd, map, "contact_margin", RS_DIM_LENGTH,
                                               d.contact_margin, false, 0.0, 0.1);
-    s->contact_stiffness = rs_config_positive(rd, map, "contact_stiffness", RS_DIM_NONE,
-                                              d.contact_stiffness, false);
+    s->contact_stiffness = rs_config_quantity_in(rd, map, "contact_stiffness", RS_DIM_NONE,
+                                                 d.contact_stiffness, false, 1.0,
+                                                 RS_MAX_CONTACT_STIFFNESS);
     s->contact_damping = rs_config_quantity_in(rd, map, "contact_damping", RS_DIM_NONE,
-                                               d.contact_damping, false, 0.0, INFINITY);
+                                               d.contact_damping, false, 0.0,
+                                               RS_MAX_CONTACT_DAMPING);
     s->contact_correction_speed = rs_config_quantity_in(rd, map, "contact_correction_speed",
                                                         RS_DIM_SPEED, d.contact_correction_speed,
                                                         false, 0.0, 10.0);
@@ -127,15 +145,20 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
     s->free_rolling_wheels = rs_config_bool(rd, map, "free_rolling_wheels", d.free_rolling_wheels);
     s->rolling_resistance = rs_config_quantity_in(rd, map, "rolling_resistance", RS_DIM_NONE,
                                                   d.rolling_resistance, false, 0.0, 1.0);
-    s->rest_speed = rs_config_positive(rd, map, "rest_speed", RS_DIM_SPEED, d.rest_speed, false);
-    s->rest_rate = rs_config_positive(rd, map, "rest_rate", RS_DIM_ANGULAR_RATE, d.rest_rate,
-                                      false);
+    s->rest_speed = rs_config_quantity_in(rd, map, "rest_speed", RS_DIM_SPEED, d.rest_speed,
+                                          false, RS_MIN_REST_SPEED, RS_MAX_REST_THRESHOLD);
+    s->rest_rate = rs_config_quantity_in(rd, map, "rest_rate", RS_DIM_ANGULAR_RATE, d.rest_rate,
+                                         false, RS_MIN_REST_RATE, RS_MAX_REST_THRESHOLD);
     s->rest_hold = rs_config_quantity_in(rd, map, "rest_hold", RS_DIM_TIME, d.rest_hold, false,
                                          0.0, 10.0);
-    s->max_time = rs_config_positive(rd, map, "max_time", RS_DIM_TIME, d.max_time, false);
+    s->max_time = rs_config_quantity_in(rd, map, "max_time", RS_DIM_TIME, d.max_time, false,
+                                        1e-3, RS_MAX_RUN_TIME);
     s->max_impacts = rs_config_integer(rd, map, "max_impacts", d.max_impacts, false, 1, 100000);
+    s->max_steps = rs_config_integer(rd, map, "max_steps", d.max_steps, false, 1,
+                                     RS_MAX_MAX_STEPS);
     s->trajectory_rate = rs_config_quantity_in(rd, map, "trajectory_rate", RS_DIM_NONE,
-                                               d.trajectory_rate, false, 1.0, 1e6);
+                                               d.trajectory_rate, false, 1.0,
+                                               RS_MAX_TRAJECTORY_RATE);
 }
 
 int rs_scenario_read(rs_config *config, rs_scenario *scenario, char *err, size_t errlen)

@@ -884,7 +884,7 @@ static void test_validate_mass_and_inertia(void **state)
     rs_vehicle v;
     valid_vehicle(&v);
     v.mass = -2000.0;
-    expect_invalid(&v, "mass", "> 0");
+    expect_invalid(&v, "mass", "between 1 and 100000 kg");
     v.mass = NAN;
     expect_invalid(&v, "mass", NULL);
     valid_vehicle(&v);
@@ -1187,7 +1187,7 @@ static void test_yaml_errors(void **state)
     /* Negative mass, with file and line. */
     snprintf(text, sizeof text, "%s", k_template_vehicle);
     memcpy(strstr(text, "2000 kg"), "-200 kg", 7);
-    read_fails(text, NULL, "test.yaml:2: mass", "> 0");
+    read_fails(text, NULL, "test.yaml:2: mass", "between 1 kg and 100000 kg");
     /* An unknown key names its file and line. */
     snprintf(text, sizeof text, "%scolour: red\n", k_template_vehicle);
     read_fails(text, NULL, "test.yaml:21: unknown key 'colour'", NULL);

@@ -52,6 +52,7 @@ static cJSON *settings_json(const rs_scenario *sc)
     cJSON_AddNumberToObject(o, "rest_hold_s", s->rest_hold);
     cJSON_AddNumberToObject(o, "max_time_s", s->max_time);
     cJSON_AddNumberToObject(o, "max_impacts", s->max_impacts);
+    cJSON_AddNumberToObject(o, "max_steps", s->max_steps);
     cJSON_AddNumberToObject(o, "trajectory_rate_hz", s->trajectory_rate);
     cJSON_AddNumberToObject(o, "gravity_mps2", sc->gravity);
     cJSON *parts = cJSON_AddObjectToObject(o, "parts");

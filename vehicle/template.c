@@ -150,6 +150,11 @@ static int plan(const rs_vehicle_dimensions *d, layout *l, char *err, size_t err
         return fail(err, errlen, bad, "roof_width",
                     "roof_width %.4g m is wider than overall_width %.4g m", d->roof_width,
                     d->overall_width);
+    if (d->track - d->tire_width > d->overall_width)
+        return fail(err, errlen, bad, "track",
+                    "track %.4g m less tire_width %.4g m is wider than overall_width %.4g m: the "
+                    "wheels would stand outside the body", d->track, d->tire_width,
+                    d->overall_width);
     if (d->tire_width >= d->track)
         return fail(err, errlen, bad, "tire_width",
                     "tire_width %.4g m is not less than track %.4g m: the wheels would overlap",

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sim/domain.h"
 #include "sim/error.h"
 
 #include "vehicle/vehicle_internal.h"
@@ -405,18 +406,65 @@ int rs_vehicle_check_inertia(const double inertia[3][3], char *err, size_t errle
     return 0;
 }
 
+/* The box around a part in the vehicle frame: its centre's or vertices' extent, grown by its
+ * size (a cylinder's radius and half width, a box's half extents). */
+static void part_box(const rs_part *part, double lo[3], double hi[3])
+{
+    if (part->shape == RS_SHAPE_HULL) {
+        for (int a = 0; a < 3; a++)
+            lo[a] = INFINITY, hi[a] = -INFINITY;
+        for (int i = 0; i < part->vertex_count; i++)
+            for (int a = 0; a < 3; a++) {
+                lo[a] = fmin(lo[a], part->vertices[i][a]);
+                hi[a] = fmax(hi[a], part->vertices[i][a]);
+            }
+        return;
+    }
+    for (int a = 0; a < 3; a++) {
+        double half = part->shape == RS_SHAPE_BOX ? part->half_extents[a]
+                                                  : fmax(part->radius, part->half_width);
+        lo[a] = part->center[a] - half;
+        hi[a] = part->center[a] + half;
+    }
+}
+
+/* Every part within RS_MAX_VEHICLE_SIZE of the CG, and the CG within some part's box: a CG
+ * outside every part is a vehicle mistyped (a dimension in the wrong unit, a part misplaced). */
+static int check_extent(const rs_vehicle *v, char *err, size_t errlen)
+{
+    bool cg_inside = false;
+    for (int i = 0; i < v->part_count; i++) {
+        const rs_part *part = &v->parts[i];
+        if (!(part->bound_radius <= RS_MAX_VEHICLE_SIZE))
+            return rs_error(err, errlen, "vehicle '%s': part '%s' reaches %g m from the CG, "
+                            "more than RS_MAX_VEHICLE_SIZE %g m (docs/reliability.md)", v->name,
+                            part->name, part->bound_radius, RS_MAX_VEHICLE_SIZE);
+        double lo[3], hi[3];
+        part_box(part, lo, hi);
+        if (lo[0] <= 0.0 && hi[0] >= 0.0 && lo[1] <= 0.0 && hi[1] >= 0.0 && lo[2] <= 0.0 &&
+            hi[2] >= 0.0)
+            cg_inside = true;
+    }
+    if (!cg_inside)
+        return rs_error(err, errlen, "vehicle '%s': the CG (the origin of the parts' frame) is "
+                        "outside every part; expected it inside the body", v->name);
+    return 0;
+}
+
 int rs_vehicle_validate(const rs_vehicle *vehicle, char *err, size_t errlen)
 {
     const rs_vehicle *v = vehicle;
     if (!memchr(v->name, '\0', sizeof v->name))
         return rs_error(err, errlen, "vehicle name is not terminated within %zu characters",
                     sizeof v->name);
-    if (!(v->mass > 0.0 && isfinite(v->mass)))
-        return rs_error(err, errlen, "vehicle '%s': mass %g kg must be > 0", v->name, v->mass);
+    if (!(v->mass >= RS_MIN_VEHICLE_MASS && v->mass <= RS_MAX_VEHICLE_MASS))
+        return rs_error(err, errlen, "vehicle '%s': mass %g kg must be between %g and %g kg "
+                        "(RS_MIN_VEHICLE_MASS, RS_MAX_VEHICLE_MASS: docs/reliability.md)",
+                        v->name, v->mass, RS_MIN_VEHICLE_MASS, RS_MAX_VEHICLE_MASS);
     char why[400];
     if (rs_vehicle_check_inertia(v->inertia, why, sizeof why) != 0)
         return rs_error(err, errlen, "vehicle '%s': %s", v->name, why);
-    if (!(v->cg_height > 0.0 && isfinite(v->cg_height)))
+    if (!(v->cg_height > 0.0 && v->cg_height <= RS_MAX_VEHICLE_SIZE))
         return rs_error(err, errlen, "vehicle '%s': cg_height %g m must be > 0", v->name,
                     v->cg_height);
     if (v->part_count < 1 || v->part_count > RS_VEHICLE_MAX_PARTS)
@@ -445,6 +493,8 @@ int rs_vehicle_validate(const rs_vehicle *vehicle, char *err, size_t errlen)
         bound = fmax(bound, part->bound_radius);
     }
     free(rebuilt);
+    if (check_extent(v, err, errlen) != 0)
+        return -1;
     if (!(v->bound_radius >= bound) || !isfinite(v->bound_radius))
         return rs_error(err, errlen, "vehicle '%s': bound_radius %g m is less than its parts' %g m "
                     "(call rs_vehicle_update_bounds)", v->name, v->bound_radius, bound);

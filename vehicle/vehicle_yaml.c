@@ -25,6 +25,7 @@
 #include <string.h>
 
 #include "sim/config.h"
+#include "sim/domain.h"
 #include "sim/units.h"
 #include "vehicle/vehicle_internal.h"
 
@@ -81,18 +82,26 @@ static const char *type_article(const rs_config_node *node)
     return "something else";
 }
 
+/* A required dimension of the vehicle: > 0 and at most RS_MAX_VEHICLE_SIZE. */
+static double vehicle_length(rs_config_reader *reader, const rs_config_node *map, const char *key)
+{
+    return rs_config_quantity_in(reader, map, key, RS_DIM_LENGTH, 0.0, true, 1e-4,
+                                 RS_MAX_VEHICLE_SIZE);
+}
+
 static void read_contact(rs_config_reader *reader, const rs_config_node *map,
                          rs_contact_params *contact)
 {
     contact->restitution = rs_config_quantity_in(reader, map, "restitution", RS_DIM_NONE,
                                                  contact->restitution, false, 0.0, 1.0);
     contact->friction = rs_config_quantity_in(reader, map, "friction", RS_DIM_NONE,
-                                              contact->friction, false, 0.0, INFINITY);
-    contact->duration = rs_config_positive(reader, map, "duration", RS_DIM_TIME,
-                                           contact->duration, false);
+                                              contact->friction, false, 0.0, RS_MAX_FRICTION);
+    contact->duration = rs_config_quantity_in(reader, map, "duration", RS_DIM_TIME,
+                                              contact->duration, false, 1e-4,
+                                              RS_MAX_CONTACT_DURATION);
     contact->sliding_friction = rs_config_quantity_in(reader, map, "sliding_friction",
                                                       RS_DIM_NONE, contact->sliding_friction,
-                                                      false, 0.0, INFINITY);
+                                                      false, 0.0, RS_MAX_FRICTION);
     contact->crush_depth = rs_config_quantity_in(reader, map, "crush_depth", RS_DIM_LENGTH,
                                                  contact->crush_depth, false, 0.0, 10.0);
 }
@@ -120,10 +129,13 @@ static void read_mass(rs_config_reader *reader, const rs_config_node *node, rs_v
     if (mass != NULL && weight != NULL)
         rs_config_fail(reader, weight, "give mass or weight, not both");
     else if (weight != NULL)
-        vehicle->mass = rs_config_positive(reader, node, "weight", RS_DIM_FORCE, NAN, true) /
+        vehicle->mass = rs_config_quantity_in(reader, node, "weight", RS_DIM_FORCE, NAN, true,
+                                              RS_MIN_VEHICLE_MASS * RS_STANDARD_GRAVITY,
+                                              RS_MAX_VEHICLE_MASS * RS_STANDARD_GRAVITY) /
                         RS_STANDARD_GRAVITY;
     else if (mass != NULL)
-        vehicle->mass = rs_config_positive(reader, node, "mass", RS_DIM_MASS, NAN, true);
+        vehicle->mass = rs_config_quantity_in(reader, node, "mass", RS_DIM_MASS, NAN, true,
+                                              RS_MIN_VEHICLE_MASS, RS_MAX_VEHICLE_MASS);
     else
         rs_config_fail(reader, node, "missing key 'mass' (or 'weight', a force)");
 }
@@ -142,7 +154,8 @@ static void read_inertia(rs_config_reader *reader, const rs_config_node *node,
     if (gyration != NULL) {
         static const char *const axes[3] = {"roll", "pitch", "yaw"};
         for (int i = 0; i < 3; i++) {
-            double k = rs_config_positive(reader, gyration, axes[i], RS_DIM_LENGTH, NAN, true);
+            double k = rs_config_quantity_in(reader, gyration, axes[i], RS_DIM_LENGTH, NAN, true,
+                                             RS_MIN_GYRATION, RS_MAX_GYRATION);
             inertia[i][i] = vehicle->mass * k * k;
         }
     } else if (tensor != NULL) {
@@ -152,10 +165,11 @@ static void read_inertia(rs_config_reader *reader, const rs_config_node *node,
             int i, j;
         } products[3] = {{"ixy", 0, 1}, {"ixz", 0, 2}, {"iyz", 1, 2}};
         for (int i = 0; i < 3; i++)
-            inertia[i][i] = rs_config_positive(reader, tensor, diagonal[i], RS_DIM_NONE, NAN, true);
+            inertia[i][i] = rs_config_quantity_in(reader, tensor, diagonal[i], RS_DIM_NONE, NAN,
+                                                  true, 1e-6, RS_MAX_INERTIA);
         for (int p = 0; p < 3; p++) {
-            double value = rs_config_quantity(reader, tensor, products[p].key, RS_DIM_NONE, 0.0,
-                                              false);
+            double value = rs_config_quantity_in(reader, tensor, products[p].key, RS_DIM_NONE,
+                                                 0.0, false, -RS_MAX_INERTIA, RS_MAX_INERTIA);
             inertia[products[p].i][products[p].j] = value;
             inertia[products[p].j][products[p].i] = value;
         }
@@ -197,15 +211,14 @@ static void read_template(rs_config_reader *reader, const rs_config_node *node,
         const template_key *key = &k_template_keys[i];
         double value = key->zero_ok
                            ? rs_config_quantity_in(reader, tmpl, key->name, RS_DIM_LENGTH, 0.0,
-                                                   true, 0.0, INFINITY)
-                           : rs_config_positive(reader, tmpl, key->name, RS_DIM_LENGTH, 0.0, true);
+                                                   true, 0.0, RS_MAX_VEHICLE_SIZE)
+                           : vehicle_length(reader, tmpl, key->name);
         memcpy((char *)&dims + key->offset, &value, sizeof value);
     }
     dims.rocker_height = rs_config_quantity_in(reader, tmpl, "rocker_height", RS_DIM_LENGTH, 0.0,
-                                               false, 0.0, INFINITY);
-    dims.cg_height = rs_config_positive(reader, node, "cg_height", RS_DIM_LENGTH, 0.0, true);
-    dims.cg_behind_front_axle =
-        rs_config_positive(reader, node, "cg_behind_front_axle", RS_DIM_LENGTH, 0.0, true);
+                                               false, 0.0, RS_MAX_VEHICLE_SIZE);
+    dims.cg_height = vehicle_length(reader, node, "cg_height");
+    dims.cg_behind_front_axle = vehicle_length(reader, node, "cg_behind_front_axle");
     /* Under a template, parts is a map from generated part name to contact overrides. */
     const rs_config_node *overrides = rs_config_get(reader, node, "parts", RS_CONFIG_MAP, false);
     if (reader->failed)
@@ -271,9 +284,8 @@ static void read_part(rs_config_reader *reader, const rs_config_node *item,
         break;
     }
     case RS_SHAPE_CYLINDER:
-        part->radius = rs_config_positive(reader, item, "radius", RS_DIM_LENGTH, 0.0, true);
-        part->half_width = rs_config_positive(reader, item, "half_width", RS_DIM_LENGTH, 0.0,
-                                              true);
+        part->radius = vehicle_length(reader, item, "radius");
+        part->half_width = vehicle_length(reader, item, "half_width");
         break;
     case RS_SHAPE_HULL: {
         const rs_config_node *vertices =
