@@ -7,7 +7,9 @@
  * and the set of valid (asked-for) paths. No global mutable state. */
 #include "sim/config.h"
 
+#include "sim/domain.h"
 #include "sim/error.h"
+#include "sim/input_file.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -40,6 +42,10 @@ struct rs_config_node {
     char *scalar;            /* RS_CONFIG_SCALAR */
     int count, cap;          /* entries of a map or items of a sequence */
     entry *entries;          /* RS_CONFIG_MAP */
+    int *index;              /* a map of more than INDEXED_MAP entries: an open-addressing hash
+                              * of its keys (entry + 1, 0 empty), so that looking keys up, and
+                              * the duplicate check of each key read, stay linear in the keys */
+    int index_slots;
     rs_config_node **items;  /* RS_CONFIG_SEQUENCE */
 };
 
@@ -136,6 +142,7 @@ static void node_free(rs_config_node *n)
 {
     if (n == NULL)
         return;
+    free(n->index);
     if (n->type == RS_CONFIG_MAP) {
         for (int i = 0; i < n->count; i++) {
             free(n->entries[i].key);
@@ -150,6 +157,56 @@ static void node_free(rs_config_node *n)
     free(n->scalar);
     free(n->path);
     free(n);
+}
+
+#define INDEXED_MAP 16
+
+static uint64_t key_hash(const char *s)
+{
+    uint64_t h = 1469598103934665603ull; /* FNV-1a */
+    for (; *s; s++) {
+        h ^= (unsigned char)*s;
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+static void index_insert(int *slots, int nslots, const entry *entries, int i)
+{
+    size_t s = (size_t)(key_hash(entries[i].key) & (uint64_t)(nslots - 1));
+    while (slots[s] != 0)
+        s = (s + 1) & (size_t)(nslots - 1);
+    slots[s] = i + 1;
+}
+
+/* (Re)builds a map's key index at a load of at most one half; -1 if out of memory (the map
+ * keeps no index then and is searched linearly). Called only while a config is being built,
+ * never by a lookup: a source config is read by many threads at once. */
+static int index_build(rs_config_node *map)
+{
+    int nslots = 64;
+    while (nslots < 2 * map->count + 2)
+        nslots *= 2;
+    int *slots = calloc((size_t)nslots, sizeof *slots);
+    free(map->index);
+    map->index = slots;
+    map->index_slots = slots != NULL ? nslots : 0;
+    if (slots == NULL)
+        return -1;
+    for (int i = 0; i < map->count; i++)
+        index_insert(slots, nslots, map->entries, i);
+    return 0;
+}
+
+/* Keeps the index of a map that just got its last entry. */
+static void index_added(rs_config_node *map)
+{
+    if (map->count <= INDEXED_MAP)
+        return;
+    if (map->index == NULL || 2 * map->count + 2 > map->index_slots)
+        index_build(map);
+    else
+        index_insert(map->index, map->index_slots, map->entries, map->count - 1);
 }
 
 static int grow(void **array, int *cap, int need, size_t size)
@@ -176,6 +233,7 @@ static int map_add(rs_config_node *map, char *key, const char *file, int line,
         return -1;
     }
     map->entries[map->count++] = (entry){key, file, line, false, value};
+    index_added(map);
     return 0;
 }
 
@@ -191,6 +249,14 @@ static entry *map_find(const rs_config_node *map, const char *key)
 {
     if (map == NULL || map->type != RS_CONFIG_MAP)
         return NULL;
+    if (map->index != NULL) {
+        int mask = map->index_slots - 1;
+        for (size_t s = (size_t)(key_hash(key) & (uint64_t)mask); map->index[s] != 0;
+             s = (s + 1) & (size_t)mask)
+            if (strcmp(map->entries[map->index[s] - 1].key, key) == 0)
+                return &map->entries[map->index[s] - 1];
+        return NULL;
+    }
     for (int i = 0; i < map->count; i++)
         if (strcmp(map->entries[i].key, key) == 0)
             return &map->entries[i];
@@ -578,11 +644,10 @@ static int parse_text(const char *file, const char *text, size_t len,
 /* Reads a whole file. NULL with err on failure. */
 static char *read_file(const char *path, size_t *len, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        rs_error(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+    FILE *f = rs_open_regular_file(path, RS_MAX_CONFIG_BYTES, "RS_MAX_CONFIG_BYTES", err,
+                                   errlen);
+    if (f == NULL)
         return NULL;
-    }
     size_t cap = 4096, n = 0;
     char *buf = malloc(cap);
     while (buf != NULL) {
@@ -598,7 +663,7 @@ static char *read_file(const char *path, size_t *len, char *err, size_t errlen)
         }
         size_t got = fread(buf + n, 1, cap - n, f);
         n += got;
-        if (got == 0)
+        if (got == 0 || n > RS_MAX_CONFIG_BYTES) /* a file that grew while being read */
             break;
     }
     if (buf == NULL) {
@@ -613,6 +678,12 @@ static char *read_file(const char *path, size_t *len, char *err, size_t errlen)
         return NULL;
     }
     fclose(f);
+    if (n > RS_MAX_CONFIG_BYTES) {
+        free(buf);
+        rs_error(err, errlen, "%s: larger than RS_MAX_CONFIG_BYTES, %d bytes (docs/reliability.md)",
+                 path, RS_MAX_CONFIG_BYTES);
+        return NULL;
+    }
     *len = n;
     return buf;
 }
@@ -729,6 +800,8 @@ static rs_config_node *clone_node(const rs_config *src, rs_config *dst, const rs
             }
             c->entries[c->count++] = (entry){key, key_file, e->line, e->used, value};
         }
+        if (c->count > INDEXED_MAP && index_build(c) != 0)
+            goto fail;
     } else if (n->type == RS_CONFIG_SEQUENCE) {
         c->items = malloc((size_t)n->count * sizeof *c->items);
         if (c->items == NULL)
