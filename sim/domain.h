@@ -43,6 +43,7 @@
 
 /* Inputs. */
 #define RS_MAX_CONFIG_BYTES (4 * 1024 * 1024)      /* a YAML file */
-#define RS_MAX_CSV_BYTES (256 * 1024 * 1024)       /* a CSV that analyze, calibrate, plot read */
+#define RS_MAX_CSV_BYTES (64 * 1024 * 1024)   /* a CSV analyze, calibrate, plot, export read */
+#define RS_MAX_JSON_BYTES (4 * 1024 * 1024)   /* a summary.json plot and export read */
 
 #endif

@@ -852,7 +852,7 @@ static void test_export_dir_without_trajectory_is_named(void **state)
     assert_int_equal(mkdir(dir, 0777), 0);
     cli_run run = run_cli((const char *const[]){"export", dir, NULL});
     expect_failure(&run, RS_EXIT_FAILURE,
-                   (const char *const[]){"trajectory.csv", "cannot read", NULL});
+                   (const char *const[]){"trajectory.csv", "cannot open", NULL});
 }
 
 static void test_export_unknown_format_is_named(void **state)

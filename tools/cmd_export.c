@@ -7,7 +7,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "sim/domain.h"
 #include "sim/error.h"
+#include "sim/input_file.h"
 #include "sim/scenario.h"
 #include "sim/vec3.h"
 #include "tools/cli.h"
@@ -210,8 +212,8 @@ static int read_row(char *line, const columns *c, trajectory *t, char *err, size
 static int read_trajectory(const char *path, trajectory *t, char *err, size_t errlen)
 {
     memset(t, 0, sizeof *t);
-    FILE *f = fopen(path, "r");
-    if (!f) return rs_error(err, errlen, "%s: cannot read: %s", path, strerror(errno));
+    FILE *f = rs_open_regular_file(path, RS_MAX_CSV_BYTES, "RS_MAX_CSV_BYTES", err, errlen);
+    if (!f) return -1;
     char *line = NULL;
     size_t size = 0;
     columns c = {.t = -1, .length_scale = 1.0};
@@ -243,7 +245,7 @@ typedef struct scene {
 
 static char *read_text_file(const char *path)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = rs_open_regular_file(path, RS_MAX_JSON_BYTES, "RS_MAX_JSON_BYTES", NULL, 0);
     if (!f) return NULL;
     char *text = NULL;
     size_t size = 0;

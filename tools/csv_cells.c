@@ -8,7 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sim/domain.h"
 #include "sim/error.h"
+#include "sim/input_file.h"
 
 /* The rows so far and the row being read, as libcsv hands the fields over. */
 typedef struct cells_builder {
@@ -64,8 +66,8 @@ static void on_row_end(int terminator, void *data)
 int rs_csv_read(const char *path, rs_csv_cells *cells, char *err, size_t errlen)
 {
     *cells = (rs_csv_cells){0};
-    FILE *file = fopen(path, "rb");
-    if (!file) return rs_error(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+    FILE *file = rs_open_regular_file(path, RS_MAX_CSV_BYTES, "RS_MAX_CSV_BYTES", err, errlen);
+    if (!file) return -1;
     cells_builder b = {.cells = cells};
     struct csv_parser parser;
     csv_init(&parser, CSV_STRICT | CSV_APPEND_NULL | CSV_EMPTY_IS_NULL);

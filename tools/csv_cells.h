@@ -14,7 +14,8 @@ typedef struct rs_csv_cells {
 } rs_csv_cells;
 
 /* Reads the whole file into *cells (zeroed first). 0; or -1 with *cells empty and err one of
- * "PATH: cannot open: REASON", "PATH: line N: malformed CSV: REASON", "PATH: out of memory".
+ * "PATH: cannot open: REASON", "PATH: is a FIFO; expected a regular
+ * file", "PATH: N bytes is larger than RS_MAX_CSV_BYTES ...", "PATH: line N: malformed CSV: REASON", "PATH: out of memory".
  * A file without rows is read (rows 0): what a caller needs beyond that it checks itself. */
 int rs_csv_read(const char *path, rs_csv_cells *cells, char *err, size_t errlen);
 /* Frees what rs_csv_read gave and empties *cells; again, or on an empty one, does nothing. */

@@ -9,6 +9,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "sim/domain.h"
+#include "sim/input_file.h"
 #include "tools/csv_cells.h"
 #include "tools/run_output.h"
 
@@ -320,11 +322,8 @@ static int read_summary(const char *dir, rs_plot_run *run, char *err, size_t err
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    FILE *file = fopen(path, "rb");
-    if (!file) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
+    FILE *file = rs_open_regular_file(path, RS_MAX_JSON_BYTES, "RS_MAX_JSON_BYTES", err, errlen);
+    if (!file) return -1;
     char *text = NULL;
     size_t length = 0, capacity = 0, n;
     char buffer[8192];
