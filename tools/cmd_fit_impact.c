@@ -6,6 +6,7 @@
 
 #include "sim/fit_impact.h"
 #include "tools/cli.h"
+#include "tools/impact_domain.h"
 #include "tools/impact_table.h"
 #include "tools/report.h"
 
@@ -352,8 +353,10 @@ static int run_fit(rs_fit_impact_def *def, const rs_option_set *set, rs_fit_impa
                    const char *where, FILE *err)
 {
     if (rs_option_is_set(set, "starts")) def->starts = (int)rs_option(set, "starts")->value;
-    char message[256];
-    if (rs_fit_impact(def, fit, message, sizeof message) != 0) {
+    char message[300];
+    if (rs_fit_impact_def_in_domain(def, message, sizeof message) != 0 ||
+        rs_fit_impact(def, fit, message, sizeof message) != 0 ||
+        rs_fit_impact_result_in_domain(def, fit, message, sizeof message) != 0) {
         fprintf(err, "rollsim fit-impact: %s%s\n", where, message);
         return -1;
     }

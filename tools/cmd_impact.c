@@ -5,6 +5,7 @@
 
 #include "sim/impact.h"
 #include "tools/cli.h"
+#include "tools/impact_domain.h"
 #include "tools/report.h"
 
 static const rs_option_spec impact_options[] = {
@@ -136,6 +137,17 @@ int rs_cmd_impact(int argc, char **argv, FILE *out, FILE *err)
     }
     if (read_impact_def(&set, &def, err) != 0 || rs_read_unit_system(&set, &units, err) != 0)
         return RS_EXIT_USAGE;
+    /* The model's own checks first (their messages name the quantity), then the domain's. */
+    rs_impact_status valid = rs_impact_validate(&def);
+    if (valid != RS_IMPACT_OK) {
+        fprintf(err, "rollsim impact: %s\n", rs_impact_status_message(valid));
+        return RS_EXIT_FAILURE;
+    }
+    char why[300];
+    if (rs_impact_def_in_domain(&def, why, sizeof why) != 0) {
+        fprintf(err, "rollsim impact: %s\n", why);
+        return RS_EXIT_FAILURE;
+    }
 
     rs_impact_status status = RS_IMPACT_OK;
     if (rs_option_is_set(&set, "mu-available"))
@@ -145,6 +157,10 @@ int rs_cmd_impact(int argc, char **argv, FILE *out, FILE *err)
     if (status == RS_IMPACT_OK) status = rs_impact_solve(&def, &result);
     if (status != RS_IMPACT_OK) {
         fprintf(err, "rollsim impact: %s\n", rs_impact_status_message(status));
+        return RS_EXIT_FAILURE;
+    }
+    if (rs_impact_result_in_domain(&result, why, sizeof why) != 0) {
+        fprintf(err, "rollsim impact: %s\n", why);
         return RS_EXIT_FAILURE;
     }
     if (rs_option_is_set(&set, "json")) {
