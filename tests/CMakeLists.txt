@@ -1,7 +1,7 @@
 rollsim_require_pkg(CMOCKA cmocka libcmocka-dev)
 
 # One test file per topic; each is its own ctest entry.
-set(ROLLSIM_TESTS units config impact fit_impact vehicle ground scenario sequence fidelity montecarlo batch calibrate cli export analysis plot)
+set(ROLLSIM_TESTS units config impact fit_impact vehicle ground scenario sequence fidelity montecarlo batch calibrate cli export analysis plot reliability)
 foreach(topic IN LISTS ROLLSIM_TESTS)
   add_executable(test_${topic} test_${topic}.c)
   target_link_libraries(test_${topic} PRIVATE rollsim_cli PkgConfig::CMOCKA)
@@ -14,6 +14,7 @@ foreach(topic IN LISTS ROLLSIM_TESTS)
 endforeach()
 add_dependencies(test_cli rollsim)
 add_dependencies(test_batch rollsim)
+add_dependencies(test_reliability rollsim)
 if(ROLLSIM_MPI)
   find_program(MPIRUN mpirun REQUIRED)
   target_compile_definitions(test_batch PRIVATE ROLLSIM_MPIRUN="${MPIRUN}")
