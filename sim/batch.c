@@ -1,5 +1,7 @@
 #include "sim/batch.h"
 
+#include "sim/error.h"
+
 #include <limits.h>
 #include <omp.h>
 #include <stdio.h>
@@ -164,4 +166,14 @@ void rs_batch_run(const rs_batch_def *def, rs_batch_result *results)
         return;
 #endif
     run_local(def, def->first, def->count, results);
+}
+
+int rs_batch_memory_check(long jobs, char *err, size_t errlen)
+{
+    long long largest = RS_MAX_BATCH_RESULT_BYTES / (long long)sizeof(rs_batch_result);
+    if (jobs >= 0 && jobs <= largest) return 0;
+    return rs_error(err, errlen, "%ld runs need %.1f GiB for their results, more than "
+                    "RS_MAX_BATCH_RESULT_BYTES (%.0f GiB: docs/reliability.md); at most %lld runs",
+                    jobs, (double)jobs * (double)sizeof(rs_batch_result) / (1 << 30),
+                    (double)RS_MAX_BATCH_RESULT_BYTES / (1 << 30), largest);
 }

@@ -29,6 +29,10 @@ typedef int (*rs_batch_job_fn)(const void *data, long index, rs_batch_assignment
 #define RS_BATCH_MAX_IMPACTS 8
 
 /* What a batch keeps of a run: the outcome and the first impacts (for calibration targets). */
+/* The most memory a batch's results may take (one rs_batch_result, about 6 kB, per run or
+ * sample): sweep, montecarlo and calibrate refuse a larger batch before allocating it. */
+#define RS_MAX_BATCH_RESULT_BYTES (4LL * 1024 * 1024 * 1024)
+
 typedef struct rs_batch_result {
     bool ok;
     char error[RS_BATCH_ERROR_MAX];      /* why not, when !ok (a bad sampled value, say) */
@@ -67,5 +71,9 @@ int rs_batch_check_paths(const rs_batch_def *def, char *err, size_t errlen);
 
 /* The threads rs_batch_run will use for `threads` (0: all cores). */
 int rs_batch_threads(int threads);
+
+/* 0 when the results of `jobs` runs fit RS_MAX_BATCH_RESULT_BYTES; else -1 with err saying how
+ * much they would take and the largest count that fits. */
+int rs_batch_memory_check(long jobs, char *err, size_t errlen);
 
 #endif

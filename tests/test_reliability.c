@@ -123,6 +123,23 @@ static void test_sweep_values_outside_the_domain_fail_as_runs(void **state)
                        "runs failed");
 }
 
+static void test_batches_beyond_their_memory_are_refused_before_running(void **state)
+{
+    (void)state;
+    cli_run mc = run_cli((const char *const[]){"montecarlo", DEFAULT_SCENARIO, "--samples",
+                                               "10000000", "--vary",
+                                               "launch.speed=normal(31mph,1mph)", NULL});
+    assert_int_equal(mc.status, 2);
+    assert_contains(mc.err, "RS_MAX_BATCH_RESULT_BYTES");
+    free_run(&mc);
+    cli_run sweep = run_cli((const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary",
+                                                  "launch.speed=20mph:40mph:10000", "--vary",
+                                                  "launch.trip_friction=0.5:1:100", NULL});
+    assert_int_equal(sweep.status, 2);
+    assert_contains(sweep.err, "RS_MAX_BATCH_RESULT_BYTES");
+    free_run(&sweep);
+}
+
 /* ---- impossible vehicles, grounds and settings ---------------------------------------------- */
 
 /* rs_scenario_load of the default scenario with one --set fails naming `needle`. */
@@ -411,6 +428,7 @@ int main(void)
                                         make_temp_dir, remove_temp_dir),
         cmocka_unit_test_setup_teardown(test_sweep_values_outside_the_domain_fail_as_runs,
                                         make_temp_dir, remove_temp_dir),
+        cmocka_unit_test(test_batches_beyond_their_memory_are_refused_before_running),
         cmocka_unit_test(test_impossible_vehicles_are_refused),
         cmocka_unit_test_setup_teardown(test_inertia_against_the_triangle_inequality_is_refused,
                                         make_temp_dir, remove_temp_dir),

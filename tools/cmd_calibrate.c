@@ -1030,6 +1030,11 @@ int rs_cmd_calibrate(int argc, char **argv, FILE *out, FILE *err)
     int starts = status == RS_EXIT_OK
                      ? integer_option(&set, "starts", 32 * cal->free_count, 1, err) : 0;
     if (starts < 0) status = RS_EXIT_USAGE;
+    char why[300];
+    if (status == RS_EXIT_OK && rs_batch_memory_check(starts, why, sizeof why) != 0) {
+        fprintf(err, "rollsim calibrate: --starts %d: %s\n", starts, why);
+        status = RS_EXIT_USAGE;
+    }
     if (status == RS_EXIT_OK && from_library) {
         char message[1024];
         if (rs_library_read(rs_option(&set, "library")->text, &library, message,

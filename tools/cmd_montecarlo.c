@@ -291,6 +291,11 @@ int rs_cmd_montecarlo(int argc, char **argv, FILE *out, FILE *err)
     } else if (read_inputs(&set, in, err) != 0) {
         status = RS_EXIT_USAGE;
     }
+    char why[300];
+    if (status == RS_EXIT_OK && rs_batch_memory_check(samples, why, sizeof why) != 0) {
+        fprintf(err, "rollsim montecarlo: --samples %ld: %s\n", samples, why);
+        status = RS_EXIT_USAGE;
+    }
     in->seed = (unsigned long)seed;
     rs_scenario_source *source = NULL;
     rs_batch_result *results = NULL;

@@ -97,6 +97,11 @@ static int read_grid(const rs_option_set *set, sweep_grid *g, FILE *err)
             fprintf(err, "rollsim sweep: the grid has more than 10 million runs\n");
             return -1;
         }
+        char why[300];
+        if (rs_batch_memory_check(g->runs, why, sizeof why) != 0) {
+            fprintf(err, "rollsim sweep: the grid: %s\n", why);
+            return -1;
+        }
     }
     return 0;
 }
