@@ -411,6 +411,26 @@ static void test_fit_impact_never_prints_inf_or_nan(void **state)
     free_run(&ok);
 }
 
+/* ---- plot under the sanitizers ------------------------------------------------------------- */
+
+/* In the sanitizer build LeakSanitizer used to fail every plot on fontconfig's caches; with
+ * tools/lsan.supp (set by tools/check and ctest) the program itself exits 0. */
+static void test_plot_of_a_run_exits_zero(void **state)
+{
+    temp_dir *dir = *state;
+    char out[160], command[400];
+    snprintf(out, sizeof out, "%s/run", dir->path);
+    child_result run = run_child(dir, (const char *const[]){"run", DEFAULT_SCENARIO, "--out", out,
+                                                            NULL});
+    assert_int_equal(run.exit_code, 0);
+    free(run.err);
+    child_result plot = run_child(dir, (const char *const[]){"plot", out, NULL});
+    if (plot.exit_code != 0) fail_msg("plot exit %d: %s", plot.exit_code, plot.err);
+    free(plot.err);
+    snprintf(command, sizeof command, "rm -rf '%s'", out);
+    assert_int_equal(system(command), 0);
+}
+
 int main(void)
 {
     rs_sim_init();
@@ -447,6 +467,8 @@ int main(void)
         cmocka_unit_test(test_a_yaml_of_100000_keys_loads),
         cmocka_unit_test(test_impact_never_prints_inf_or_nan),
         cmocka_unit_test(test_fit_impact_never_prints_inf_or_nan),
+        cmocka_unit_test_setup_teardown(test_plot_of_a_run_exits_zero, make_temp_dir,
+                                        remove_temp_dir),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
