@@ -49,7 +49,7 @@ rs_sim_settings rs_default_sim_settings(void)
     return s;
 }
 
-/* [x, y, z], each component and the magnitude at most `limit`. */
+/* [x, y, z] whose magnitude is at most `limit` (SI). */
 static void read_vec3(rs_config_reader *rd, const rs_config_node *map, const char *key,
                       rs_dimension dim, double out[3], bool required, double limit)
 {
@@ -61,13 +61,12 @@ static void read_vec3(rs_config_reader *rd, const rs_config_node *map, const cha
     }
     for (int i = 0; i < 3; i++) out[i] = rs_config_node_quantity(rd, rs_config_item(seq, i), dim);
     double magnitude = sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2]);
-    if (!rd->failed && !(magnitude <= limit)) {
-        char bound[64];
-        snprintf(bound, sizeof bound, "%g %s", rs_to_output(limit, dim, RS_UNITS_SI),
-                 rs_output_unit(dim, RS_UNITS_SI));
-        rs_config_fail(rd, seq, "[%g, %g, %g] (SI) is out of range, expected a magnitude of at "
-                       "most %s (docs/reliability.md)", out[0], out[1], out[2], bound);
-    }
+    if (rd->failed || magnitude <= limit) return;
+    const char *unit = rs_output_unit(dim, RS_UNITS_SI);
+    rs_config_fail(rd, seq, "[%g, %g, %g] %s is out of range, expected a magnitude of at most "
+                   "%g %s (docs/reliability.md)", rs_to_output(out[0], dim, RS_UNITS_SI),
+                   rs_to_output(out[1], dim, RS_UNITS_SI), rs_to_output(out[2], dim, RS_UNITS_SI),
+                   unit, rs_to_output(limit, dim, RS_UNITS_SI), unit);
 }
 
 static void read_dolly(rs_config_reader *rd, const rs_config_node *launch, rs_dolly_launch *d)
