@@ -104,10 +104,26 @@ static void quiet_ode_message(int errnum, const char *msg, va_list ap)
     (void)ap;
 }
 
+/* ODE's internal errors and failed assertions must not return (ODE aborts if they do). The input
+ * domain (sim/domain.h) and the state check after every step are there so that none is ever
+ * reached; should one be, the process ends with a message saying so and exit status 1 rather
+ * than a bare abort. */
+static void ode_internal_error(int errnum, const char *msg, va_list ap)
+{
+    fprintf(stderr, "rollsim: ODE internal error %d: ", errnum);
+    vfprintf(stderr, msg, ap);
+    fprintf(stderr, "\nrollsim: a value outside the documented input domain reached ODE; this is "
+                    "a bug of rollsim's checks (docs/reliability.md): please report it with the "
+                    "scenario and its --set values\n");
+    exit(1);
+}
+
 void rs_sim_init(void)
 {
     dInitODE2(0);
     dSetMessageHandler(quiet_ode_message);
+    dSetErrorHandler(ode_internal_error);
+    dSetDebugHandler(ode_internal_error);
 }
 
 void rs_sim_thread_init(void) { dAllocateODEDataForThread(dAllocateMaskAll); }
