@@ -365,6 +365,15 @@ static void test_impact_never_prints_inf_or_nan(void **state)
     assert_int_equal(ok.status, 0);
     assert_false(prints_non_finite(ok.out));
     free_run(&ok);
+    /* No finite impulse ratio stops this slip: the critical ratio is infinite, printed none. */
+    cli_run slip = run_cli((const char *const[]){
+        "impact", "--weight", "4494lb", "--k", "0.2ft", "--vy", "29.5mph", "--vz", "-3.4mph",
+        "--omega", "-62deg/s", "--phi", "10deg", "--r", "37.6in", "--e", "0.5", "--mu", "5",
+        "--dt", "0.225s", NULL});
+    assert_int_equal(slip.status, 0);
+    assert_false(prints_non_finite(slip.out));
+    assert_contains(slip.out, "none");
+    free_run(&slip);
 }
 
 /* fit-impact of the paper's first impact with one option's value replaced (or added). */

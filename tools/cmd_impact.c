@@ -121,7 +121,10 @@ static void print_impact_table(FILE *out, const rs_impact_def *def, const rs_imp
     rs_report_row(out, "contact slip velocity after", r->contact_ground_after, RS_DIM_SPEED, u, 2);
     rs_report_impulse_row(out, "vertical impulse P_z", r->impulse_vertical, u);
     rs_report_impulse_row(out, "ground impulse P_y", r->impulse_ground, u);
-    rs_report_number_row(out, "critical impulse ratio", r->critical_impulse_ratio, 3);
+    if (isfinite(r->critical_impulse_ratio))
+        rs_report_number_row(out, "critical impulse ratio", r->critical_impulse_ratio, 3);
+    else   /* no finite impulse ratio stops the slip (JSON: null) */
+        fprintf(out, "  %-34s %12s\n", "critical impulse ratio", "none");
 }
 
 int rs_cmd_impact(int argc, char **argv, FILE *out, FILE *err)
