@@ -252,6 +252,24 @@ static void test_the_step_budget_ends_a_run_as_step_limit(void **state)
     free_run(&cli);
 }
 
+/* A scenario built in code skips the readers; the run's own check still keeps the state out of
+ * ODE: the release state is checked before ODE sees it, and every state after a step. */
+static void test_a_state_outside_its_domain_ends_the_run_with_an_error(void **state)
+{
+    (void)state;
+    char err[512] = "";
+    rs_scenario *sc = load_scenario(CURB_SCENARIO, NULL, 0, err, sizeof err);
+    assert_non_null(sc);
+    sc->initial.velocity[1] = 2.0 * RS_MAX_STATE_SPEED;
+    rs_run run = {0};
+    assert_int_equal(rs_simulate(sc, &run), -1);
+    assert_contains(run.error, "the state left its domain at t = 0 s");
+    assert_contains(run.error, "velocity [0, 2000, 0] m/s");
+    assert_contains(run.error, "suspect settings.flight_step");
+    rs_run_free(&run);
+    free(sc);
+}
+
 /* ---- input files ------------------------------------------------------------------------------ */
 
 static void test_a_fifo_config_is_refused_without_blocking(void **state)
@@ -466,6 +484,7 @@ int main(void)
         cmocka_unit_test(test_a_ground_beyond_its_extent_is_refused),
         cmocka_unit_test(test_settings_outside_their_domain_are_refused),
         cmocka_unit_test(test_the_step_budget_ends_a_run_as_step_limit),
+        cmocka_unit_test(test_a_state_outside_its_domain_ends_the_run_with_an_error),
         cmocka_unit_test_setup_teardown(test_a_fifo_config_is_refused_without_blocking,
                                         make_temp_dir, remove_temp_dir),
         cmocka_unit_test(test_a_device_is_refused),
