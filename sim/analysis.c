@@ -1,5 +1,6 @@
 #include "sim/analysis.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -71,9 +72,10 @@ static int unwrap(rs_pose_sample *samples, int count, wrapped_angle which, int *
     for (int i = 0; i < count; i++) {
         double *angle = angle_of(&samples[i], which), raw = *angle;
         if (i > 0 && fabs(raw - previous) > M_PI) {
-            long turns = lround((raw - previous) / turn);   /* |turns| >= 1 here */
-            offset -= (double)turns * turn;
-            jumps += (int)labs(turns);
+            double turns = round((raw - previous) / turn);   /* |turns| >= 1 here */
+            offset -= turns * turn;
+            /* Counted in double and capped: angles of any size never overflow the count. */
+            jumps = (int)fmin((double)jumps + fabs(turns), (double)INT_MAX);
             if (*first < 0) *first = i;
         }
         previous = raw;

@@ -41,6 +41,10 @@
 #define RS_MAX_STATE_RATE 1000.0         /* rad/s */
 #define RS_MAX_STATE_DISTANCE 1.0e5      /* m from the origin */
 
+/* A trajectory analyze reads (tracked motion or rollsim's). */
+#define RS_MAX_TRACK_TIME 1.0e5          /* s: |t| */
+#define RS_MAX_TRACK_ANGLE 1.0e4         /* rad: |roll|, |pitch|, |yaw|, unwrapped: 1600 turns */
+
 /* Inputs. */
 #define RS_MAX_CONFIG_BYTES (4 * 1024 * 1024)      /* a YAML file */
 #define RS_MAX_CSV_BYTES (64 * 1024 * 1024)   /* a CSV analyze, calibrate, plot, export read */

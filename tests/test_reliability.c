@@ -5,6 +5,7 @@
  * a YAML of 100,000 keys loads, and the impact commands never print inf or nan. */
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "sim/analysis.h"
 #include "sim/config.h"
 #include "sim/domain.h"
 #include "sim/rollover.h"
@@ -349,6 +351,25 @@ static void test_a_yaml_of_100000_keys_loads(void **state)
     free(text);
 }
 
+/* The fuzzer's finding (tests/fuzz csv): a roll of 77,777,726,666 deg overflowed the count of
+ * unwrapped turns (undefined behaviour). Now the row is refused by its domain, and the
+ * unwrapping counts turns of any size without overflow. */
+static void test_a_trajectory_angle_outside_its_domain_is_refused(void **state)
+{
+    temp_dir *dir = *state;
+    const char *path = write_temp_file(dir, "huge-roll.csv",
+        "t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg\n0,0,0,0.7,077777726666,0,0\n"
+        "0.04,1,0,0.7,1.5,0,0\n0.08,2,0,0.7,3,0,0\n");
+    cli_run r = run_cli((const char *const[]){"analyze", path, "--step", "40ms", NULL});
+    assert_int_equal(r.status, 1);
+    assert_contains(r.err, "line 2: column 'roll_deg': 077777726666 is out of range");
+    free_run(&r);
+    rs_pose_sample samples[3] = {{.roll = 0.0}, {.roll = 1e300}, {.roll = -1e300}};
+    int first = -1;
+    assert_int_equal(rs_unwrap_roll(samples, 3, &first), INT_MAX);
+    assert_int_equal(first, 1);
+}
+
 /* ---- no inf or nan from impact and fit-impact ------------------------------------------------ */
 
 static bool prints_non_finite(const char *text)
@@ -493,6 +514,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_an_oversized_csv_is_refused_before_reading,
                                         make_temp_dir, remove_temp_dir),
         cmocka_unit_test(test_a_yaml_of_100000_keys_loads),
+        cmocka_unit_test_setup_teardown(test_a_trajectory_angle_outside_its_domain_is_refused,
+                                        make_temp_dir, remove_temp_dir),
         cmocka_unit_test(test_impact_never_prints_inf_or_nan),
         cmocka_unit_test(test_fit_impact_never_prints_inf_or_nan),
         cmocka_unit_test_setup_teardown(test_plot_of_a_run_exits_zero, make_temp_dir,

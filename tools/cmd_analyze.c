@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "sim/analysis.h"
+#include "sim/domain.h"
 #include "sim/error.h"
 #include "tools/cli.h"
 #include "tools/csv_cells.h"
@@ -203,6 +204,20 @@ typedef struct trajectory_report {
 
 typedef enum row_status { ROW_SAMPLE, ROW_EVENT, ROW_MISSING, ROW_BAD } row_status;
 
+/* The largest magnitude of a pose column (SI): the times, distances and unwrapped angles a
+ * tracked rollover can have, so that the differences and the unwrapping stay in range. */
+static double pose_limit(int q)
+{
+    return q == POSE_TIME ? RS_MAX_TRACK_TIME
+           : q <= POSE_Z  ? RS_MAX_STATE_DISTANCE
+                          : RS_MAX_TRACK_ANGLE;
+}
+
+static bool pose_value_in_domain(int q, double value)
+{
+    return fabs(value) <= pose_limit(q);
+}
+
 static row_status read_pose_row(const rs_csv_cells *t, const char *path, int row,
                                 const pose_columns *pc, rs_pose_sample *sample, char *err,
                                 size_t errlen)
@@ -227,6 +242,13 @@ static row_status read_pose_row(const rs_csv_cells *t, const char *path, int row
             return ROW_BAD;
         }
         value[q] *= pc->scale[q];
+        if (!pose_value_in_domain(q, value[q])) {
+            rs_error(err, errlen, "%s: line %d: column '%s': %s is out of range, expected at most "
+                     "%g %s in magnitude (docs/reliability.md)", path, row + 1,
+                     t->cells[0][pc->column[q]], text, pose_limit(q),
+                     q == POSE_TIME ? "s" : q <= POSE_Z ? "m" : "rad");
+            return ROW_BAD;
+        }
     }
     if (missing) return ROW_MISSING;
     *sample = (rs_pose_sample){.time = value[POSE_TIME],
