@@ -340,7 +340,7 @@ int rs_bench_peer(const rs_scenario *scenario, const char *peer, long runs, doub
 {
     const rs_peer_engine *engine = find_peer(peer, err);
     if (!engine) return RS_EXIT_USAGE;
-    char why[512] = "";
+    char why[640] = "";
     rs_peer_settings settings = rs_peer_default_settings(scenario);
     peer_side peer_run = {.engine = engine, .model = engine->build(scenario, &settings, why,
                                                                     sizeof why)};
