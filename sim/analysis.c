@@ -92,6 +92,34 @@ int rs_unwrap_yaw(rs_pose_sample *samples, int count, int *first)
     return unwrap(samples, count, WRAPPED_YAW, first);
 }
 
+int rs_snap_to_frames(rs_pose_sample *samples, int count, double fps, double *largest_shift,
+                      char *err, size_t errlen)
+{
+    *largest_shift = 0.0;
+    if (!(fps > 0.0) || !isfinite(fps))
+        return rs_error(err, errlen, "the frame rate must be > 0 frames per second");
+    if (count < 1) return 0;
+    double t0 = samples[0].time;
+    long previous = -1;
+    for (int i = 0; i < count; i++) {
+        double frames = (samples[i].time - t0) * fps;
+        long frame = lround(frames);
+        if (!isfinite(frames) || fabs(frames - (double)frame) > 0.25)
+            return rs_error(err, errlen, "line %d: time %.6g s is %.2f frames from the first "
+                            "sample's, not within a quarter frame of a whole frame at %.6g fps",
+                            samples[i].line, samples[i].time, frames, fps);
+        if (i > 0 && frame <= previous)
+            return rs_error(err, errlen, "line %d: time %.6g s falls on frame %ld at %.6g fps, "
+                            "as the sample before it (line %d) does: is the frame rate right?",
+                            samples[i].line, samples[i].time, frame, fps, samples[i - 1].line);
+        previous = frame;
+        double snapped = t0 + (double)frame / fps;
+        *largest_shift = fmax(*largest_shift, fabs(snapped - samples[i].time));
+        samples[i].time = snapped;
+    }
+    return 0;
+}
+
 static int compare_doubles(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;

@@ -83,6 +83,14 @@ rs_measured rs_measured_change(rs_measured before, rs_measured after);
 int rs_unwrap_roll(rs_pose_sample *samples, int count, int *first);
 int rs_unwrap_yaw(rs_pose_sample *samples, int count, int *first);
 
+/* Video timestamps written rounded (30 fps to the millisecond: 0.033, 0.067, 0.100 s) look
+ * like uneven sampling. This puts each sample on its frame: t = t0 + round((t - t0) fps) / fps,
+ * t0 the first sample's time. 0, *largest_shift the largest |change| (s); or -1 with err naming
+ * the line when fps is not > 0 or a time lies more than a quarter frame off every frame, or two
+ * samples fall on one frame. */
+int rs_snap_to_frames(rs_pose_sample *samples, int count, double fps, double *largest_shift,
+                      char *err, size_t errlen);
+
 /* Where the sampling is not even: an interval within 2 % of T is even; within 2 % of n T it is a
  * gap of n - 1 missing samples; anything else is uneven. No estimate reaches across a break. */
 typedef struct rs_sampling_break {

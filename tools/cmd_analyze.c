@@ -36,7 +36,9 @@ static const rs_option_spec analyze_options[] = {
     {"columns", RS_OPTION_TEXT, RS_DIM_NONE,
      "the file's names for t,x,y,z,roll,pitch,yaw, in that order"},
     {"input-units", RS_OPTION_TEXT, RS_DIM_NONE,
-     "TIME,LENGTH,ANGLE units of columns without a unit suffix (s,ft,deg)"},
+     "TIME,LENGTH,ANGLE units of columns without a unit suffix or units row (s,ft,deg)"},
+    {"fps", RS_OPTION_QUANTITY, RS_DIM_NONE,
+     "frames per second of a video whose times were rounded (30): each sample on its frame"},
     {"series", RS_OPTION_TEXT, RS_DIM_NONE,
      "FILE: every sample's velocities, rates, accelerations, forces, energy"},
     {"units", RS_OPTION_TEXT, RS_DIM_NONE, "output units: si (default) or us"},
@@ -54,11 +56,21 @@ void rs_help_analyze(FILE *out)
             "           (--mass M | --weight W) --k ROLL[,PITCH,YAW]]\n"
             "           [--position-uncertainty DX] [--angle-uncertainty DA]\n"
             "           [--force-threshold 1.5 | --impact T0:T1 ...] [--compare SIM_DIR]\n"
+            "           [--columns NAMES] [--input-units T,L,A] [--fps N]\n"
             "           [--series FILE] [--units si|us] [--json | --csv]\n\n"
             "The motion analysis SAE 2008-01-0178 made of its video (docs/model.md section 4),\n"
             "on rollsim's trajectory.csv (rollsim run --out) or a tracked-motion CSV with the\n"
-            "columns t, x, y, z (the CG; z up) and roll, pitch, yaw (z-y-x Euler angles), the\n"
-            "unit in each name (t_s, x_m, x_ft, roll_deg, roll_rad) or given by --input-units.\n"
+            "columns t (or time), x, y, z (the CG; z up) and roll, pitch, yaw (z-y-x Euler\n"
+            "angles), the unit in each name (t_s, x_m, x_ft, roll_deg, roll_rad), in a row of\n"
+            "units under the header (t,x,y then s,m,m: a row whose cells are all unit names),\n"
+            "or given by --input-units. Planar data, what the paper measured, has t, y, z and\n"
+            "roll only: the roll plane is then world y-z and x, pitch, yaw are 0 (energy with\n"
+            "the roll radius of gyration of --k or --vehicle). Video-tracking exports (Tracker\n"
+            "and the like) are read as they come: cells separated by commas, semicolons or\n"
+            "tabs (sniffed from the header), decimal commas with semicolons or tabs, a one-cell\n"
+            "title line above the header left out. Their times, rounded (30 fps to the\n"
+            "millisecond: 0.033, 0.067, 0.100 s), look uneven: --fps N puts each sample on its\n"
+            "frame, t = t0 + round((t - t0) N) / N.\n"
             "Rows of trajectory.csv with impact = 1 are event states off the sampling grid and\n"
             "are left out; a tracked row with an empty cell is a missing sample. Gaps, uneven\n"
             "intervals and wrapped angles (roll or yaw jumping by 360 deg: unwrapped) are\n"
@@ -121,6 +133,102 @@ static int parse_number(const char *text, double *value)
     return 0;
 }
 
+/* ---- the table's layout ---------------------------------------------------------------- */
+
+/* How a trajectory file lays its table out. rollsim's trajectory.csv: a header line, then rows.
+ * A video-tracking tool's export (Tracker and the like) may also have a title line above the
+ * header (the track's name: one cell), a row of units under it ("t,x,y" then "s,m,m"),
+ * semicolons or tabs between the cells and, then, decimal commas ("0,033"). */
+typedef struct table_layout {
+    char delimiter;
+    int title_lines;             /* 0, or 1: a one-cell line above the header, left out */
+    int units_row;               /* the row of units under the header, or -1 */
+    int data_row;                /* the first row of data */
+    int decimal_commas;          /* cells read with a decimal comma */
+} table_layout;
+
+/* The file line of a row of cells. */
+static int line_of(const table_layout *layout, int row) { return row + 1 + layout->title_lines; }
+
+/* "s", "[s]", "(deg)", "°": the unit symbol, without its brackets, in buffer. */
+static const char *unit_symbol(const char *cell, char *buffer, size_t size)
+{
+    size_t n = strlen(cell);
+    if (n >= 2 && ((cell[0] == '[' && cell[n - 1] == ']') || (cell[0] == '(' && cell[n - 1] == ')')))
+        snprintf(buffer, size, "%.*s", (int)(n - 2), cell + 1);
+    else
+        snprintf(buffer, size, "%s", cell);
+    if (strcmp(buffer, "\xc2\xb0") == 0 || strcmp(buffer, "degrees") == 0)
+        snprintf(buffer, size, "deg");
+    return buffer;
+}
+
+static bool is_unit_name(const char *cell)
+{
+    static const rs_dimension dims[] = {RS_DIM_TIME, RS_DIM_LENGTH, RS_DIM_ANGLE, RS_DIM_SPEED,
+                                        RS_DIM_ANGULAR_RATE, RS_DIM_ACCELERATION, RS_DIM_MASS,
+                                        RS_DIM_FORCE, RS_DIM_ENERGY};
+    char symbol[32];
+    double scale;
+    unit_symbol(cell, symbol, sizeof symbol);
+    for (size_t d = 0; d < sizeof dims / sizeof dims[0]; d++)
+        if (rs_unit_scale(symbol, dims[d], &scale) == 0) return true;
+    return false;
+}
+
+/* A row whose cells, all those not empty and at least one, are unit names. */
+static bool is_units_row(const rs_csv_cells *t, int row)
+{
+    int units = 0;
+    for (int c = 0; c < t->widths[row]; c++) {
+        const char *cell = t->cells[row][c];
+        if (!cell) continue;
+        if (!is_unit_name(cell)) return false;
+        units++;
+    }
+    return units > 0;
+}
+
+/* A title line: one cell not empty, above a wider line. */
+static bool is_title_row(const rs_csv_cells *t)
+{
+    if (t->rows < 2 || t->widths[1] < 2) return false;
+    int filled = 0;
+    for (int c = 0; c < t->widths[0]; c++) filled += t->cells[0][c] != NULL;
+    return filled == 1;
+}
+
+static void drop_first_row(rs_csv_cells *t)
+{
+    for (int c = 0; c < t->widths[0]; c++) free(t->cells[0][c]);
+    free(t->cells[0]);
+    memmove(t->cells, t->cells + 1, (size_t)(t->rows - 1) * sizeof *t->cells);
+    memmove(t->widths, t->widths + 1, (size_t)(t->rows - 1) * sizeof *t->widths);
+    t->rows--;
+}
+
+/* The trajectory's cells and how they are laid out: at least a header and a row of data. */
+static int read_table(const char *path, rs_csv_cells *t, table_layout *layout, char *err,
+                      size_t errlen)
+{
+    *layout = (table_layout){.delimiter = rs_csv_sniff_delimiter(path), .units_row = -1,
+                             .data_row = 1};
+    if (rs_csv_read_delimited(path, layout->delimiter, t, err, errlen) != 0) return -1;
+    if (is_title_row(t)) {
+        drop_first_row(t);
+        layout->title_lines = 1;
+    }
+    if (t->rows >= 2 && is_units_row(t, 1)) {
+        layout->units_row = 1;
+        layout->data_row = 2;
+    }
+    if (layout->delimiter != ',')
+        layout->decimal_commas = rs_csv_decimal_commas(t, layout->data_row);
+    if (t->rows > layout->data_row) return 0;
+    rs_csv_free(t);
+    return rs_error(err, errlen, "%s: expected a header line and rows of data", path);
+}
+
 /* ---- the trajectory -------------------------------------------------------------------- */
 
 enum { POSE_TIME, POSE_X, POSE_Y, POSE_Z, POSE_ROLL, POSE_PITCH, POSE_YAW, POSE_COLUMNS };
@@ -132,16 +240,20 @@ static rs_dimension pose_dimension(int q)
     return q == POSE_TIME ? RS_DIM_TIME : q <= POSE_Z ? RS_DIM_LENGTH : RS_DIM_ANGLE;
 }
 
+/* The columns planar data leaves out: the roll plane is world y (yaw 0), z up. */
+static bool outside_roll_plane(int q) { return q == POSE_X || q == POSE_PITCH || q == POSE_YAW; }
+
 /* How the columns are named and what units bare ones are in. */
 typedef struct column_spec {
     const char *names[POSE_COLUMNS];     /* --columns, or NULL: the default names */
+    bool planar_names;                   /* --columns gave t,y,z,roll */
     char name_buffer[256];
     bool has_input_units;
     double input_scale[3];               /* time, length, angle */
 } column_spec;
 
 typedef struct pose_columns {
-    int column[POSE_COLUMNS];
+    int column[POSE_COLUMNS];            /* -1: not in the file (planar data) */
     double scale[POSE_COLUMNS];
     int event_column;                    /* trajectory.csv's impact flag, or -1 */
 } pose_columns;
@@ -151,80 +263,122 @@ static double input_scale(const column_spec *spec, rs_dimension dim)
     return spec->input_scale[dim == RS_DIM_TIME ? 0 : dim == RS_DIM_LENGTH ? 1 : 2];
 }
 
-/* A column called exactly `name`: its unit from its suffix, else from --input-units. */
-static int locate_named(const rs_csv_cells *t, const char *path, const char *name,
-                        rs_dimension dim, const column_spec *spec, int *column, double *scale,
-                        char *err, size_t errlen)
+/* The unit of the column `name` (cell `column`): its suffix, the units row, or --input-units. */
+static int column_unit(const rs_csv_cells *t, const table_layout *layout, const char *path,
+                       const char *name, int column, rs_dimension dim, const column_spec *spec,
+                       double *scale, char *err, size_t errlen)
 {
-    *column = rs_csv_column(t, name);
-    if (*column < 0) return -1;
     const char *underscore = strrchr(name, '_');
     if (underscore && rs_csv_unit_scale(underscore + 1, dim, scale) == 0) return 0;
+    const char *unit = layout->units_row >= 0 ? rs_csv_text(t, layout->units_row, column) : NULL;
+    if (unit) {
+        char symbol[32];
+        if (rs_unit_scale(unit_symbol(unit, symbol, sizeof symbol), dim, scale) == 0) return 0;
+        return rs_error(err, errlen, "%s: line %d: column '%s': unit '%s' is not a %s unit "
+                        "(expected one of %s)", path, line_of(layout, layout->units_row), name,
+                        unit, rs_dimension_name(dim), rs_dimension_units(dim));
+    }
     if (spec->has_input_units) {
         *scale = input_scale(spec, dim);
         return 0;
     }
-    return rs_error(err, errlen, "%s: line 1: column '%s' has no %s unit: name it %s_UNIT "
-                    "(UNIT one of %s) or give --input-units", path, name, rs_dimension_name(dim),
-                    name, rs_dimension_units(dim));
+    return rs_error(err, errlen, "%s: line %d: column '%s' has no %s unit: name it %s_UNIT "
+                    "(UNIT one of %s), put a row of units under the header, or give "
+                    "--input-units", path, line_of(layout, 0), name, rs_dimension_name(dim), name,
+                    rs_dimension_units(dim));
 }
 
-static int locate_pose_column(const rs_csv_cells *t, const char *path, int q,
-                              const column_spec *spec, pose_columns *pc, char *err,
-                              size_t errlen)
+/* -1 with err; pc->column[q] is then -1 when the column is not in the file at all. */
+static int locate_pose_column(const rs_csv_cells *t, const table_layout *layout,
+                              const char *path, int q, const column_spec *spec,
+                              pose_columns *pc, char *err, size_t errlen)
 {
     rs_dimension dim = pose_dimension(q);
     int *column = &pc->column[q];
     double *scale = &pc->scale[q];
-    if (spec->names[q]) {
-        if (locate_named(t, path, spec->names[q], dim, spec, column, scale, err, errlen) == 0)
+    const char *name = spec->names[q] ? spec->names[q] : pose_names[q];
+    if (!spec->names[q]) {
+        if ((*column = rs_csv_unit_column(t, name, dim, scale)) >= 0) return 0;
+        if (q == POSE_TIME && (*column = rs_csv_unit_column(t, "time", dim, scale)) >= 0)
             return 0;
-        if (*column >= 0) return -1;
-        return rs_error(err, errlen, "%s: line 1: no column '%s' (from --columns)", path,
-                        spec->names[q]);
     }
-    if ((*column = rs_csv_unit_column(t, pose_names[q], dim, scale)) >= 0) return 0;
-    if (q == POSE_TIME && (*column = rs_csv_unit_column(t, "time", dim, scale)) >= 0) return 0;
-    if (locate_named(t, path, pose_names[q], dim, spec, column, scale, err, errlen) == 0)
-        return 0;
-    if (*column >= 0) return -1;
-    return rs_error(err, errlen, "%s: line 1: no column '%s_UNIT' with a %s unit (%s_%s, ...; "
-                    "or name the columns with --columns)", path, pose_names[q],
-                    rs_dimension_name(dim), pose_names[q],
+    *column = rs_csv_column(t, name);
+    if (*column < 0 && q == POSE_TIME && !spec->names[q]) *column = rs_csv_column(t, name = "time");
+    if (*column >= 0)
+        return column_unit(t, layout, path, name, *column, dim, spec, scale, err, errlen);
+    if (spec->names[q])
+        return rs_error(err, errlen, "%s: line %d: no column '%s' (from --columns)", path,
+                        line_of(layout, 0), name);
+    return rs_error(err, errlen, "%s: line %d: no column '%s_UNIT' with a %s unit (%s_%s, ...; "
+                    "or name the columns with --columns; planar data: t, y, z, roll only)", path,
+                    line_of(layout, 0), name, rs_dimension_name(dim), name,
                     dim == RS_DIM_TIME ? "s" : dim == RS_DIM_LENGTH ? "m" : "deg");
 }
 
-/* What reading the file left out. */
+/* Every column, or t, y, z, roll only (planar data, *planar set). */
+static int locate_pose_columns(const rs_csv_cells *t, const table_layout *layout,
+                               const char *path, const column_spec *spec, pose_columns *pc,
+                               bool *planar, char *err, size_t errlen)
+{
+    char first_absent[768] = "";
+    int absent = 0, absent_outside = 0;
+    for (int q = 0; q < POSE_COLUMNS; q++) {
+        pc->column[q] = -1;
+        pc->scale[q] = 1.0;
+        if (spec->planar_names && outside_roll_plane(q)) {
+            absent++;
+            absent_outside++;
+            continue;
+        }
+        char message[768];
+        if (locate_pose_column(t, layout, path, q, spec, pc, message, sizeof message) == 0)
+            continue;
+        if (pc->column[q] >= 0) return rs_error(err, errlen, "%s", message);
+        if (absent++ == 0) snprintf(first_absent, sizeof first_absent, "%s", message);
+        absent_outside += outside_roll_plane(q);
+    }
+    *planar = absent == 3 && absent_outside == 3;
+    if (absent == 0 || *planar) return 0;
+    return rs_error(err, errlen, "%s", first_absent);
+}
+
+/* What reading the file left out, and how it read it. */
 typedef struct trajectory_report {
     int event_rows;              /* impact = 1 rows of trajectory.csv */
     int missing_rows;            /* rows with an empty cell */
     int missing_lines[MAX_LISTED_BREAKS];
     int roll_jumps, roll_first_line, yaw_jumps, yaw_first_line;
+    table_layout layout;
+    bool planar;                 /* t, y, z, roll only: x, pitch, yaw taken as 0 */
+    double fps;                  /* --fps, or 0 */
+    double frame_shift;          /* the largest change of a time put on its frame, s */
 } trajectory_report;
 
 typedef enum row_status { ROW_SAMPLE, ROW_EVENT, ROW_MISSING, ROW_BAD } row_status;
 
-static row_status read_pose_row(const rs_csv_cells *t, const char *path, int row,
-                                const pose_columns *pc, rs_pose_sample *sample, char *err,
-                                size_t errlen)
+static row_status read_pose_row(const rs_csv_cells *t, const table_layout *layout,
+                                const char *path, int row, const pose_columns *pc,
+                                rs_pose_sample *sample, char *err, size_t errlen)
 {
     double flag;
     if (pc->event_column >= 0 &&
         parse_number(rs_csv_text(t, row, pc->event_column), &flag) == 0 && flag != 0.0)
         return ROW_EVENT;
-    double value[POSE_COLUMNS];
+    double value[POSE_COLUMNS] = {0};
     bool missing = false;
     for (int q = 0; q < POSE_COLUMNS; q++) {
+        if (pc->column[q] < 0) continue;   /* planar data: 0 */
         const char *text = rs_csv_text(t, row, pc->column[q]);
         if (pc->column[q] >= t->widths[row]) {
             rs_error(err, errlen, "%s: line %d: %d cells, but column '%s' is cell %d", path,
-                     row + 1, t->widths[row], t->cells[0][pc->column[q]], pc->column[q] + 1);
+                     line_of(layout, row), t->widths[row], t->cells[0][pc->column[q]],
+                     pc->column[q] + 1);
             return ROW_BAD;
         }
         if (!text) { missing = true; continue; }
         if (parse_number(text, &value[q]) != 0) {
             rs_error(err, errlen, "%s: line %d: column '%s': '%s' is not a number", path,
-                     row + 1, t->cells[0][pc->column[q]], text);
+                     line_of(layout, row), t->cells[0][pc->column[q]], text);
             return ROW_BAD;
         }
         value[q] *= pc->scale[q];
@@ -233,7 +387,7 @@ static row_status read_pose_row(const rs_csv_cells *t, const char *path, int row
     *sample = (rs_pose_sample){.time = value[POSE_TIME],
                                .position = {value[POSE_X], value[POSE_Y], value[POSE_Z]},
                                .roll = value[POSE_ROLL], .pitch = value[POSE_PITCH],
-                               .yaw = value[POSE_YAW], .line = row + 1};
+                               .yaw = value[POSE_YAW], .line = line_of(layout, row)};
     return ROW_SAMPLE;
 }
 
@@ -241,23 +395,22 @@ static int read_trajectory(const char *path, const column_spec *spec, rs_pose_sa
                            int *count, trajectory_report *report, char *err, size_t errlen)
 {
     rs_csv_cells t;
-    if (read_cells(path, &t, err, errlen) != 0) return -1;
+    *report = (trajectory_report){0};
+    if (read_table(path, &t, &report->layout, err, errlen) != 0) return -1;
+    const table_layout *layout = &report->layout;
     pose_columns pc;
-    int status = 0;
-    for (int q = 0; q < POSE_COLUMNS && status == 0; q++)
-        status = locate_pose_column(&t, path, q, spec, &pc, err, errlen);
+    int status = locate_pose_columns(&t, layout, path, spec, &pc, &report->planar, err, errlen);
     pc.event_column = rs_csv_column(&t, "impact");
     rs_pose_sample *out = status == 0 ? malloc((size_t)t.rows * sizeof *out) : NULL;
     if (status == 0 && !out) status = rs_error(err, errlen, "%s: out of memory", path);
     int n = 0;
-    *report = (trajectory_report){0};
-    for (int row = 1; status == 0 && row < t.rows; row++) {
-        row_status rs = read_pose_row(&t, path, row, &pc, &out[n], err, errlen);
+    for (int row = layout->data_row; status == 0 && row < t.rows; row++) {
+        row_status rs = read_pose_row(&t, layout, path, row, &pc, &out[n], err, errlen);
         if (rs == ROW_BAD) status = -1;
         else if (rs == ROW_SAMPLE) n++;
         else if (rs == ROW_EVENT) report->event_rows++;
         else if (report->missing_rows++ < MAX_LISTED_BREAKS)
-            report->missing_lines[report->missing_rows - 1] = row + 1;
+            report->missing_lines[report->missing_rows - 1] = line_of(layout, row);
     }
     rs_csv_free(&t);
     if (status != 0) {
@@ -301,9 +454,18 @@ static int read_column_spec(const rs_option_set *set, column_spec *spec, FILE *e
              word = strtok_r(NULL, ",", &save))
             if (n < POSE_COLUMNS) spec->names[n++] = word;
             else n++;
-        if (n != POSE_COLUMNS) {
+        if (n == 4) {   /* planar: t,y,z,roll */
+            const char *planar[4] = {spec->names[0], spec->names[1], spec->names[2],
+                                     spec->names[3]};
+            for (int q = 0; q < POSE_COLUMNS; q++) spec->names[q] = NULL;
+            spec->names[POSE_TIME] = planar[0];
+            spec->names[POSE_Y] = planar[1];
+            spec->names[POSE_Z] = planar[2];
+            spec->names[POSE_ROLL] = planar[3];
+            spec->planar_names = true;
+        } else if (n != POSE_COLUMNS) {
             fprintf(err, "rollsim analyze: --columns: %d names, expected 7: t,x,y,z,roll,pitch,"
-                         "yaw as the file names them\n", n);
+                         "yaw as the file names them (or 4, t,y,z,roll, for planar data)\n", n);
             return -1;
         }
     }
@@ -513,6 +675,7 @@ static int read_simulated_impacts(const char *dir, simulated_impacts *sim, char 
 typedef struct analysis {
     const char *path;
     rs_unit_system units;
+    double fps;                  /* --fps, or 0 */
     rs_motion_def def;
     char body_source[256];
     trajectory_report report;
@@ -596,13 +759,33 @@ static const char *format_measured(char *buf, size_t size, rs_measured m, rs_dim
     return buf;
 }
 
+/* How the file was read, when it was not as rollsim writes it. */
+static void print_layout(FILE *out, const trajectory_report *r)
+{
+    const table_layout *l = &r->layout;
+    if (l->delimiter != ',' || l->decimal_commas > 0)
+        fprintf(out, "  cells separated by %s%s\n", l->delimiter == '\t' ? "tabs" : "semicolons",
+                l->decimal_commas > 0 ? ", decimal commas" : "");
+    if (l->title_lines > 0) fprintf(out, "  line 1 (a title) left out; the header is line 2\n");
+    if (l->units_row >= 0)
+        fprintf(out, "  units from the row under the header (line %d)\n",
+                line_of(l, l->units_row));
+    if (r->planar)
+        fprintf(out, "  planar data (t, y, z, roll): the roll plane is world y-z; x, pitch and "
+                     "yaw taken as 0\n");
+}
+
 static void print_sampling(FILE *out, const analysis *a)
 {
     const rs_motion_series *s = &a->series;
     const rs_sampling *sp = &s->sampling;
     const trajectory_report *r = &a->report;
+    print_layout(out, r);
     fprintf(out, "  %d samples every %.4g ms, %.4g s to %.4g s\n", s->count, 1000.0 * sp->period,
             s->estimates[0].time, s->estimates[s->count - 1].time);
+    if (r->fps > 0.0)
+        fprintf(out, "  times put on the frames of %.6g fps (--fps): moved by %.3g ms at most\n",
+                r->fps, 1000.0 * r->frame_shift);
     if (r->event_rows > 0)
         fprintf(out, "  %d event rows (impact = 1: the state at a touchdown, off the sampling "
                      "grid) left out\n", r->event_rows);
@@ -618,6 +801,9 @@ static void print_sampling(FILE *out, const analysis *a)
         fprintf(out, "  %d gap%s (%d samples missing) and %d uneven interval%s; no estimate "
                      "reaches across them:\n", sp->gap_count, sp->gap_count == 1 ? "" : "s",
                 sp->missing_count, sp->uneven_count, sp->uneven_count == 1 ? "" : "s");
+    if (sp->uneven_count > 0 && r->fps == 0.0)
+        fprintf(out, "  (video times written rounded, 0.033, 0.067, 0.100 s at 30 fps, look "
+                     "uneven: --fps N puts each sample on its frame)\n");
     for (int i = 0; i < s->break_count && i < MAX_LISTED_BREAKS; i++) {
         const rs_sampling_break *b = &s->breaks[i];
         fprintf(out, "    %.6g s to %.6g s (before line %d): ", b->from, b->to, b->line);
@@ -971,6 +1157,11 @@ static cJSON *sampling_json(const analysis *a)
     cJSON *o = cJSON_CreateObject();
     cJSON_AddNumberToObject(o, "samples", s->count);
     cJSON_AddNumberToObject(o, "period", s->sampling.period);
+    cJSON_AddBoolToObject(o, "planar", a->report.planar);
+    if (a->report.fps > 0.0) {
+        cJSON_AddNumberToObject(o, "fps", a->report.fps);
+        cJSON_AddNumberToObject(o, "frame_shift", a->report.frame_shift);
+    }
     cJSON_AddNumberToObject(o, "event_rows_left_out", a->report.event_rows);
     cJSON_AddNumberToObject(o, "missing_rows_left_out", a->report.missing_rows);
     cJSON_AddNumberToObject(o, "gaps", s->sampling.gap_count);
@@ -1089,6 +1280,12 @@ static int read_options(rs_option_set *set, analysis *a, column_spec *columns, F
     }
     if (rs_read_unit_system(set, &a->units, err) != 0) return -1;
     if (read_column_spec(set, columns, err) != 0) return -1;
+    a->fps = rs_option_is_set(set, "fps") ? rs_option(set, "fps")->value : 0.0;
+    if (rs_option_is_set(set, "fps") && !(a->fps > 0.0)) {
+        fprintf(err, "rollsim analyze: --fps %g: the video's frame rate must be > 0 frames per "
+                     "second (30, 25, 29.97, ...)\n", a->fps);
+        return -1;
+    }
     return read_motion_def(set, &a->def, a->body_source, sizeof a->body_source, err);
 }
 
@@ -1101,6 +1298,15 @@ static int load_series(analysis *a, const column_spec *columns, FILE *err)
                         sizeof message) != 0) {
         fprintf(err, "rollsim analyze: %s\n", message);
         return -1;
+    }
+    if (a->fps > 0.0) {
+        a->report.fps = a->fps;
+        if (rs_snap_to_frames(samples, count, a->fps, &a->report.frame_shift, message,
+                              sizeof message) != 0) {
+            fprintf(err, "rollsim analyze: %s: --fps: %s\n", a->path, message);
+            free(samples);
+            return -1;
+        }
     }
     unwrap_angles(samples, count, &a->report);
     int status = rs_analyze_motion(samples, count, &a->def, &a->series, message, sizeof message);

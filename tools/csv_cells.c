@@ -63,12 +63,19 @@ static void on_row_end(int terminator, void *data)
 
 int rs_csv_read(const char *path, rs_csv_cells *cells, char *err, size_t errlen)
 {
+    return rs_csv_read_delimited(path, ',', cells, err, errlen);
+}
+
+int rs_csv_read_delimited(const char *path, char delimiter, rs_csv_cells *cells, char *err,
+                          size_t errlen)
+{
     *cells = (rs_csv_cells){0};
     FILE *file = fopen(path, "rb");
     if (!file) return rs_error(err, errlen, "%s: cannot open: %s", path, strerror(errno));
     cells_builder b = {.cells = cells};
     struct csv_parser parser;
     csv_init(&parser, CSV_STRICT | CSV_APPEND_NULL | CSV_EMPTY_IS_NULL);
+    csv_set_delim(&parser, (unsigned char)delimiter);
     char buffer[8192];
     size_t n;
     int status = 0;
@@ -85,6 +92,56 @@ int rs_csv_read(const char *path, rs_csv_cells *cells, char *err, size_t errlen)
     if (status == 0 && b.out_of_memory) status = rs_error(err, errlen, "%s: out of memory", path);
     if (status != 0) rs_csv_free(cells);
     return status;
+}
+
+char rs_csv_sniff_delimiter(const char *path)
+{
+    FILE *file = fopen(path, "rb");
+    if (!file) return ',';
+    char line[4096];
+    char found = ',';
+    while (fgets(line, sizeof line, file)) {
+        if (strchr(line, '\t')) { found = '\t'; break; }
+        if (strchr(line, ';')) { found = ';'; break; }
+        if (strchr(line, ',')) break;
+    }
+    fclose(file);
+    return found;
+}
+
+/* "-0,033", "12,5e-3": a number whose one decimal mark is a comma. */
+static bool has_decimal_comma(const char *text)
+{
+    const char *p = text;
+    if (*p == '+' || *p == '-') p++;
+    int digits = 0, commas = 0;
+    for (; *p && *p != 'e' && *p != 'E'; p++) {
+        if (*p >= '0' && *p <= '9') digits++;
+        else if (*p == ',') commas++;
+        else return false;
+    }
+    if (digits == 0 || commas != 1) return false;
+    if (*p) {
+        p++;
+        if (*p == '+' || *p == '-') p++;
+        if (!*p) return false;
+        for (; *p; p++)
+            if (*p < '0' || *p > '9') return false;
+    }
+    return true;
+}
+
+int rs_csv_decimal_commas(rs_csv_cells *cells, int first_row)
+{
+    int changed = 0;
+    for (int r = first_row; r < cells->rows; r++)
+        for (int c = 0; c < cells->widths[r]; c++) {
+            char *text = cells->cells[r][c];
+            if (!text || !has_decimal_comma(text)) continue;
+            *strchr(text, ',') = '.';
+            changed++;
+        }
+    return changed;
 }
 
 void rs_csv_free(rs_csv_cells *cells)

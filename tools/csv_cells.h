@@ -17,6 +17,17 @@ typedef struct rs_csv_cells {
  * "PATH: cannot open: REASON", "PATH: line N: malformed CSV: REASON", "PATH: out of memory".
  * A file without rows is read (rows 0): what a caller needs beyond that it checks itself. */
 int rs_csv_read(const char *path, rs_csv_cells *cells, char *err, size_t errlen);
+/* The same with the cells separated by `delimiter` (',', ';' or '\t'). */
+int rs_csv_read_delimited(const char *path, char delimiter, rs_csv_cells *cells, char *err,
+                          size_t errlen);
+/* The delimiter a spreadsheet or video-tracking tool used, from the first line of the file that
+ * holds one: a tab if it has tabs, else ';' if it has semicolons, else ','. ',' for a file that
+ * cannot be read (rs_csv_read_delimited then says why). */
+char rs_csv_sniff_delimiter(const char *path);
+/* Turns the decimal commas of cells from row `first_row` on into points ("0,033" -> "0.033"):
+ * what a file separated by ';' or tabs in a decimal-comma locale holds. Only cells that are a
+ * number with one comma and no point are changed. Returns how many. */
+int rs_csv_decimal_commas(rs_csv_cells *cells, int first_row);
 /* Frees what rs_csv_read gave and empties *cells; again, or on an empty one, does nothing. */
 void rs_csv_free(rs_csv_cells *cells);
 
