@@ -16,6 +16,8 @@
 #include <unistd.h>
 
 #include "sim/scenario.h"
+#include "tools/plot_internal.h"
+#include "tools/run_output.h"
 
 #define RUN_SCENARIO ROLLSIM_CONFIGS "/scenarios/j2114-ford-suv.yaml"
 #define RUN_VEHICLE ROLLSIM_CONFIGS "/vehicles/ford-explorer-1998.yaml"
@@ -766,6 +768,69 @@ static void check_csv_anim(const char *file, double length_unit, const char *uni
     free(text);
 }
 
+/* One title for a run with overrides: the scenario's name and the --set in brackets, in the
+ * printed report, summary.json's "title" (its "scenario" still the scenario's own name), the
+ * plot headings, the HTML report and the glTF scene. */
+static void test_run_title_names_the_overrides(void **state)
+{
+    (void)state;
+    const char *dir = in_dir("faster");
+    const char *set = "launch.speed=33.5mph";
+    cli_run run = run_cli((const char *const[]){"run", RUN_SCENARIO, "--set", set, "--out", dir,
+                                                NULL});
+    assert_succeeded(&run);
+    rs_scenario *sc = malloc(sizeof *sc);
+    char message[1024], expected[RS_RUN_TITLE_MAX];
+    assert_non_null(sc);
+    assert_int_equal(rs_scenario_load(RUN_SCENARIO, NULL, 0, sc, message, sizeof message), 0);
+    snprintf(expected, sizeof expected, "%s (launch.speed=33.5mph)", sc->name);
+    assert_true(strncmp(run.out, expected, strlen(expected)) == 0);
+    assert_int_equal(run.out[strlen(expected)], '\n');
+    free_run(&run);
+
+    char path[200];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    char *text = read_text(path);
+    cJSON *summary = cJSON_Parse(text);
+    free(text);
+    assert_string_equal(string_of(summary, "scenario"), sc->name);
+    assert_string_equal(string_of(summary, "title"), expected);
+    /* A summary of an older rollsim, without "title": the same title from its overrides. */
+    char title[RS_RUN_TITLE_MAX];
+    cJSON_DeleteItemFromObject(summary, "title");
+    assert_string_equal(rs_summary_title(summary, title, sizeof title), expected);
+    cJSON_Delete(summary);
+
+    rs_plot_run plot;
+    assert_int_equal(rs_plot_run_read(dir, &plot, message, sizeof message), 0);
+    assert_string_equal(plot.title, expected);
+    rs_plot_run_free(&plot);
+
+    run = run_cli((const char *const[]){"export", dir, NULL});
+    assert_succeeded(&run);
+    free_run(&run);
+    snprintf(path, sizeof path, "%s/rollover.glb", dir);
+    glb g = load_glb(path);
+    const cJSON *scene = cJSON_GetArrayItem(item(g.json, "scenes"), number(g.json, "scene"));
+    assert_string_equal(string_of(scene, "name"), expected);
+    free_glb(&g);
+
+    char page[220];
+    snprintf(page, sizeof page, "%s/report.html", dir);
+    run = run_cli((const char *const[]){"report", dir, NULL});
+    assert_succeeded(&run);
+    free_run(&run);
+    text = read_text(page);
+    char heading[RS_RUN_TITLE_MAX + 64];
+    snprintf(heading, sizeof heading, "<title>rollsim report: %s</title>", expected);
+    char *apostrophe = strchr(heading, '\'');   /* "driver's": HTML-escaped in the page */
+    if (apostrophe) *apostrophe = '\0';
+    assert_contains(text, heading);
+    assert_contains(text, "(launch.speed=33.5mph)</title>");
+    free(text);
+    free(sc);
+}
+
 static void test_csv_anim_header_rows_and_values(void **state)
 {
     (void)state;
@@ -916,6 +981,7 @@ int main(void)
         cmocka_unit_test(test_gltf_meshes_are_the_parts),
         cmocka_unit_test(test_gltf_out_file_and_vehicle_file),
         cmocka_unit_test(test_export_uses_the_runs_overrides),
+        cmocka_unit_test(test_run_title_names_the_overrides),
         cmocka_unit_test(test_csv_anim_header_rows_and_values),
         cmocka_unit_test(test_csv_anim_units_us_gives_feet),
         cmocka_unit_test(test_old_trajectory_without_quaternions),

@@ -745,8 +745,9 @@ static int export_gltf(const char *dir, const rs_option_set *set, const trajecto
         status = RS_EXIT_FAILURE;
     } else {
         check_vehicle_name(summary, s, dir, err);
-        const cJSON *name = cJSON_GetObjectItemCaseSensitive(summary, "scenario");
-        const char *title = cJSON_IsString(name) ? name->valuestring : s->vehicle.name;
+        char run_title[RS_RUN_TITLE_MAX];
+        const char *title = rs_summary_title(summary, run_title, sizeof run_title);
+        if (!title) title = s->vehicle.name;
         int moved = 0;
         double span = t->time[t->count - 1] - t->time[0];
         if (write_gltf(file, t, s, title, &moved, message, sizeof message) != 0) {

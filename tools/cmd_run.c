@@ -265,7 +265,11 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
             fprintf(out, "%s\n", text);
             free(text);
         } else {
-            rs_print_run_report(out, scenario, &run, units);
+            char title[RS_RUN_TITLE_MAX];
+            rs_print_run_report(out, scenario, &run,
+                                rs_run_title(title, sizeof title, scenario->name,
+                                             sets ? sets->items : NULL,
+                                             sets ? sets->item_count : 0), units);
             if (robustness) rs_print_robustness(out, robustness, units);
         }
         cJSON_Delete(summary);

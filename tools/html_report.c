@@ -153,7 +153,8 @@ static void summary_row(FILE *out, const rs_report_inputs *in, const char *label
 
 static void put_head(FILE *out, const rs_report_inputs *in)
 {
-    const char *scenario = summary_text(in->summary, "scenario");
+    char title[RS_RUN_TITLE_MAX];
+    const char *scenario = rs_summary_title(in->summary, title, sizeof title);
     fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
           "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
           "<meta name=\"generator\" content=\"rollsim " ROLLSIM_VERSION "\">\n<title>rollsim "

@@ -373,6 +373,7 @@ static int read_summary(const char *dir, rs_plot_run *run, char *err, size_t err
         }
         run->override_count = i + 1;
     }
+    if (!rs_summary_title(json, run->title, sizeof run->title)) run->title[0] = '\0';
     if (cJSON_IsString(item = cJSON_GetObjectItemCaseSensitive(json, "rest_orientation")))
         snprintf(run->rest, sizeof run->rest, "%s", item->valuestring);
     if (cJSON_IsString(item = cJSON_GetObjectItemCaseSensitive(json, "end")))

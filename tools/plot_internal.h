@@ -100,6 +100,7 @@ typedef struct rs_plot_impact {
 typedef struct rs_plot_run {
     char dir[4096];
     char scenario_name[RS_SCENARIO_NAME_MAX];
+    char title[1024];          /* the run's (rs_summary_title): its name and --set overrides */
     char vehicle_name[64];
     char scenario_file[4096];  /* from summary.json; "" when absent */
     char *overrides[RS_PLOT_MAX_OVERRIDES];   /* the run's --set, from summary.json */

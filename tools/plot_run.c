@@ -122,7 +122,8 @@ static double title(const rs_plot_run *run, const char *what, const char *note,
                     const rs_plot_page *page)
 {
     char line[512], outcome[512];
-    snprintf(line, sizeof line, "%.400s", run->scenario_name[0] ? run->scenario_name : run->dir);
+    snprintf(line, sizeof line, "%.500s", run->title[0] ? run->title
+                                          : run->scenario_name[0] ? run->scenario_name : run->dir);
     if (run->rest[0] && run->end[0] && strcmp(run->end, "rest") != 0)
         snprintf(outcome, sizeof outcome, "%s: %d quarter-turns, NOT at rest (stopped by %s), %d impacts",
                  run->vehicle_name, run->quarter_turns, run->end, run->impact_count);

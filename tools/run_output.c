@@ -89,6 +89,31 @@ static cJSON *settings_json(const rs_scenario *sc)
     return o;
 }
 
+const char *rs_run_title(char *out, size_t size, const char *scenario_name,
+                         const char *const *overrides, int override_count)
+{
+    size_t used = (size_t)snprintf(out, size, "%s", scenario_name);
+    for (int i = 0; i < override_count && used < size; i++)
+        used += (size_t)snprintf(out + used, size - used, "%s%s", i ? ", " : " (", overrides[i]);
+    if (override_count > 0 && used < size) used += (size_t)snprintf(out + used, size - used, ")");
+    if (used >= size && size > 4) snprintf(out + size - 4, 4, "...");
+    return out;
+}
+
+const char *rs_summary_title(const cJSON *summary, char *out, size_t size)
+{
+    const cJSON *title = cJSON_GetObjectItemCaseSensitive(summary, "title");
+    if (cJSON_IsString(title)) {
+        snprintf(out, size, "%s", title->valuestring);
+        return out;
+    }
+    const cJSON *name = cJSON_GetObjectItemCaseSensitive(summary, "scenario");
+    if (!cJSON_IsString(name)) return NULL;
+    const char *overrides[64];
+    int count = rs_summary_overrides(summary, overrides, 64);
+    return rs_run_title(out, size, name->valuestring, overrides, count > 0 ? count : 0);
+}
+
 cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *const *overrides,
                        int override_count)
 {
@@ -96,7 +121,11 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
     const double g = RS_STANDARD_GRAVITY;
     cJSON *j = cJSON_CreateObject();
     cJSON_AddStringToObject(j, "rollsim_version", ROLLSIM_VERSION);
+    /* The scenario's own name, as older readers take it; the run's, overrides and all, apart. */
+    char title[RS_RUN_TITLE_MAX];
     cJSON_AddStringToObject(j, "scenario", sc->name);
+    cJSON_AddStringToObject(j, "title", rs_run_title(title, sizeof title, sc->name, overrides,
+                                                     override_count));
     cJSON_AddStringToObject(j, "vehicle", sc->vehicle.name);
     /* The scenario file, absolute when it can be resolved, and the run's --set overrides in
      * order: rollsim plot and export rebuild the run's vehicle and ground from them. */
@@ -160,12 +189,13 @@ int rs_summary_overrides(const cJSON *summary, const char **items, int max)
     return count;
 }
 
-void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, rs_unit_system u)
+void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, const char *title,
+                         rs_unit_system u)
 {
     const rs_outcome *o = &run->outcome;
     const char *speed = rs_output_unit(RS_DIM_SPEED, u), *len = rs_output_unit(RS_DIM_LENGTH, u);
     const char *energy = rs_output_unit(RS_DIM_ENERGY, u);
-    fprintf(out, "%s\nvehicle: %s\n\n", sc->name, sc->vehicle.name);
+    fprintf(out, "%s\nvehicle: %s\n\n", title, sc->vehicle.name);
     fprintf(out, "%3s %7s %-12s %7s %7s %7s %5s %6s %7s %7s %7s %7s %7s %8s %8s\n", "#", "t", "part",
             "roll", "phi", "r", "e", "mu", "vy_i", "vz_i", "w_i", "dVy", "dVz", "dw", "dE");
     fprintf(out, "%3s %7s %-12s %7s %7s %7s %5s %6s %7s %7s %7s %7s %7s %8s %8s\n", "", "[s]", "",

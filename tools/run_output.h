@@ -18,11 +18,24 @@ cJSON *rs_summary_json(const rs_scenario *scenario, const rs_run *run,
  * more than max. */
 int rs_summary_overrides(const cJSON *summary, const char **items, int max);
 
+/* A run's title: the scenario's own name and, when the run had --set overrides, them in
+ * brackets, as given: "SAE J2114 ..., 31 mph (launch.speed=33.5mph, settings.max_time=5s)".
+ * The one name of a run: the printed report's first line, summary.json's "title", the plot
+ * headings, the HTML report's title and the glTF scene. Cut with "..." to fit size. */
+enum { RS_RUN_TITLE_MAX = 1024 };
+const char *rs_run_title(char *out, size_t size, const char *scenario_name,
+                         const char *const *overrides, int override_count);
+/* The title of the run a summary.json describes: its "title", or for a summary of an older
+ * rollsim, which has none, rs_run_title of its "scenario" and "overrides"; NULL without a
+ * "scenario". */
+const char *rs_summary_title(const cJSON *summary, char *out, size_t size);
+
 /* The state hash as 16 hex digits. */
 void rs_format_state_hash(uint64_t hash, char out[17]);
 
+/* The printed report, headed by the run's title (rs_run_title). */
 void rs_print_run_report(FILE *out, const rs_scenario *scenario, const rs_run *run,
-                         rs_unit_system units);
+                         const char *title, rs_unit_system units);
 
 /* Write the files; -1 with err naming the file on failure. */
 int rs_write_trajectory_csv(const char *path, const rs_run *run, rs_unit_system units,
