@@ -1456,6 +1456,30 @@ static int edit_distance(const char *a, const char *b, int *row)
 
 #define NEAREST 3
 
+/* The text after the last '.', or all of it. */
+static const char *leaf_name(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    return dot ? dot + 1 : path;
+}
+
+/* The text up to the first '.': "vehicle" of "vehicle.template.track". */
+static bool same_root(const char *a, const char *b)
+{
+    size_t la = strcspn(a, "."), lb = strcspn(b, ".");
+    return la == lb && strncmp(a, b, la) == 0;
+}
+
+/* How far a typed path is from a valid one: the edit distance, except that a valid path with
+ * the same root and the same last key is next to it (vehicle.track: vehicle.template.track),
+ * however many levels it has in between. */
+static int path_distance(const char *typed, const char *valid, int *row)
+{
+    if (same_root(typed, valid) && strcmp(leaf_name(typed), leaf_name(valid)) == 0)
+        return 1;
+    return edit_distance(typed, valid, row);
+}
+
 /* " (nearest valid: a, b, c)" or "" when nothing was asked for. */
 static void nearest_valid(const rs_config *cfg, const char *path, char *buf, size_t len)
 {
@@ -1473,7 +1497,7 @@ static void nearest_valid(const rs_config *cfg, const char *path, char *buf, siz
     for (int i = 0; i < cfg->nvalid; i++) {
         if (strcmp(cfg->valid[i], path) == 0)
             continue;
-        int d = edit_distance(path, cfg->valid[i], row);
+        int d = path_distance(path, cfg->valid[i], row);
         int at = nbest;
         while (at > 0 && dist[at - 1] > d) /* ties keep the order first asked */
             at--;

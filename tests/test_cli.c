@@ -1131,6 +1131,12 @@ static void test_run_unknown_set_path_is_named(void **state)
     cli_run run = run_cli((const char *const[]){"run", RUN_SCENARIO, "--set", "bogus.key=1",
                                                 NULL});
     expect_failure(&run, ANY_FAILURE, (const char *const[]){"bogus.key", NULL});
+    /* A key at the wrong depth: the valid path with the same last key comes first. */
+    run = run_cli((const char *const[]){"run", RUN_SCENARIO, "--set", "vehicle.track=1.55m",
+                                        NULL});
+    expect_failure(&run, ANY_FAILURE,
+                   (const char *const[]){"--set vehicle.track: unknown key (nearest valid: "
+                                         "vehicle.template.track", NULL});
 }
 
 static void test_help_run_mentions_set(void **state)

@@ -57,6 +57,13 @@ static void print_usage(FILE *out)
             "a bare number is SI. Output is SI unless --units us.\n");
 }
 
+void rs_print_examples(FILE *out, const char *const *lines)
+{
+    fprintf(out, "\nExamples (from the top of a clone, in order: a later one may read what an "
+                 "earlier one wrote):\n");
+    for (; *lines; lines++) fprintf(out, "  %s\n", *lines);
+}
+
 static int help(int argc, char **argv, FILE *out, FILE *err)
 {
     if (argc < 1) {

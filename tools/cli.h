@@ -19,6 +19,11 @@ void rs_cli_set_secondary(void);
 bool rs_cli_primary(void);
 
 int rs_cmd_impact(int argc, char **argv, FILE *out, FILE *err);
+/* The "Examples" section that ends a command's help: a heading line "Examples ...:" and the
+ * lines, each "  rollsim ..." (a trailing " \\" continues it on the next). Every one runs
+ * as it is from the top of a clone: tests/test_examples.c runs them all. */
+void rs_print_examples(FILE *out, const char *const *lines);
+
 void rs_help_impact(FILE *out);
 int rs_cmd_fit_impact(int argc, char **argv, FILE *out, FILE *err);
 void rs_help_fit_impact(FILE *out);

@@ -107,6 +107,13 @@ void rs_help_analyze(FILE *out)
     rs_option_value values[ANALYZE_OPTION_COUNT];
     rs_option_set set = {"analyze", analyze_options, ANALYZE_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --out out",
+        "rollsim analyze out/trajectory.csv --step 40ms --vehicle configs/vehicles/ford-explorer-1998.yaml \\",
+        "    --position-uncertainty 1cm --angle-uncertainty 1deg --compare out",
+        "rollsim analyze out/trajectory.csv --step 20ms --impact 0.16:0.39s --csv --units us",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 /* ---- CSV cells (tools/csv_cells.c) ----------------------------------------------------- */

@@ -26,6 +26,11 @@ void rs_help_bench(FILE *out)
     rs_option_value values[BENCH_OPTION_COUNT];
     rs_option_set set = {"bench", bench_options, BENCH_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim bench --runs 20",
+        "rollsim bench configs/scenarios/j2114-ford-suv.yaml --seconds 1 --set launch.speed=28mph",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 enum { BATCHES = 5 };

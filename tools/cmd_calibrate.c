@@ -83,6 +83,14 @@ void rs_help_calibrate(FILE *out)
     rs_option_value values[CALIBRATE_OPTION_COUNT];
     rs_option_set set = {"calibrate", calibrate_options, CALIBRATE_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim calibrate configs/scenarios/j2114-ford-suv.yaml \\",
+        "    --targets configs/targets/j2114-ford-suv-paper.yaml \\",
+        "    --free vehicle.contact.roof.friction=0.1:0.3 --free vehicle.contact.wheel.friction=0.3:0.6",
+        "rollsim calibrate --library configs/tests/library.yaml \\",
+        "    --free vehicle.contact.roof.friction=0.1:0.3 --free vehicle.contact.wheel.friction=0.3:0.6",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 typedef enum target_kind {

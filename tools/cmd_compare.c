@@ -57,6 +57,13 @@ void rs_help_compare(FILE *out)
     rs_option_value values[COMPARE_OPTION_COUNT];
     rs_option_set set = {"compare", compare_options, COMPARE_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --set launch.speed=30mph --out out30",
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --set launch.speed=32mph --out out32",
+        "rollsim compare out30 out32 --units us --csv diff.csv --plot diff",
+        "rollsim compare out30 out32/trajectory.csv       # a run and a trajectory CSV",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 /* ---- one side --------------------------------------------------------------------------- */

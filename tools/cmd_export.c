@@ -63,6 +63,13 @@ void rs_help_export(FILE *out)
     rs_option_value values[EXPORT_OPTION_COUNT];
     rs_option_set set = {"export", export_options, EXPORT_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --out out",
+        "rollsim export out                               # out/rollover.glb",
+        "rollsim export out --out rollover.gltf            # glTF JSON, buffer embedded",
+        "rollsim export out --format csv-anim --units us   # out/animation.csv",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 /* ---- trajectory.csv ------------------------------------------------------------------------ */

@@ -69,6 +69,14 @@ void rs_help_fit_impact(FILE *out)
     rs_option_value values[FIT_OPTION_COUNT];
     rs_option_set set = {"fit-impact", fit_options, FIT_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim fit-impact --weight 4494lb --k 2.12ft --vy 29.5mph --vz -3.4mph --omega -62deg/s \\",
+        "    --dt 0.225s --phi-range 88:109deg --r-range 36.3:37.9in \\",
+        "    --dvy -4.9mph --unc-dvy 1mph --dvz 6.7mph --unc-dvz 1mph --domega -163deg/s --unc-domega 25deg/s",
+        "rollsim fit-impact --csv tests/data/impacts-2008-01-0178.csv --units us",
+        "rollsim fit-impact --csv tests/data/impacts-2008-01-0178.csv --csv-fix e,mu --csv-targets model",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 /* One parameter from --X or --X-range, else the given default range (none: required). */

@@ -39,6 +39,13 @@ void rs_help_impact(FILE *out)
     rs_option_value values[IMPACT_OPTION_COUNT];
     rs_option_set set = {"impact", impact_options, IMPACT_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim impact --weight 4494lb --k 2.12ft --vy 29.5mph --vz -3.4mph --omega -62deg/s \\",
+        "    --phi 100.2deg --r 37.6in --e 0.48 --mu -0.421 --dt 0.225s --units us",
+        "rollsim impact --weight 4494lb --k 2.12ft --vy 29.5mph --vz -3.4mph --omega -62deg/s \\",
+        "    --phi 100.2deg --r 37.6in --e 0.48 --mu-available 0.5 --dt 0.225s --dyc 2in --json",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 static int read_impact_def(const rs_option_set *set, rs_impact_def *def, FILE *err)

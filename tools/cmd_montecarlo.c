@@ -55,6 +55,12 @@ void rs_help_montecarlo(FILE *out)
     rs_option_value values[MC_OPTION_COUNT];
     rs_option_set set = {"montecarlo", mc_options, MC_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim montecarlo configs/scenarios/j2114-ford-suv.yaml --samples 200 --seed 1 \\",
+        "    --vary \"launch.speed=normal(31mph,0.5mph)\" \\",
+        "    --vary \"vehicle.contact.roof.friction=uniform(0.12,0.25)\" --out mc.csv",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 typedef struct mc_inputs {

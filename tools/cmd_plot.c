@@ -65,6 +65,13 @@ void rs_help_plot(FILE *out)
     rs_option_value values[PLOT_OPTION_COUNT];
     rs_option_set set = {"plot", plot_options, PLOT_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --out out",
+        "rollsim plot out --format png,svg",
+        "rollsim sweep configs/scenarios/j2114-ford-suv.yaml --vary launch.speed=28mph:34mph:7 --out sweep.csv",
+        "rollsim plot sweep.csv --units us",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 static int parse_formats(const char *text, unsigned *formats, FILE *err)

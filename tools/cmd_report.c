@@ -61,6 +61,12 @@ void rs_help_report(FILE *out)
     rs_option_value values[REPORT_OPTION_COUNT];
     rs_option_set set = {"report", report_options, REPORT_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --out out",
+        "rollsim report out --units us --out j2114-us.html",
+        "rollsim report out --pdf                          # needs chromium",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 /* ---- files ------------------------------------------------------------------------------- */

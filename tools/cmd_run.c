@@ -16,7 +16,7 @@ static const rs_option_spec run_options[] = {
     {"out", RS_OPTION_TEXT, RS_DIM_NONE,
      "write trajectory.csv, impacts.csv and summary.json into this directory"},
     {"set", RS_OPTION_LIST, RS_DIM_NONE,
-     "override a scenario value by its path (vehicle.track=1.55m); repeatable"},
+     "override a scenario value by its path (vehicle.template.track=1.55m); repeatable"},
     {"units", RS_OPTION_TEXT, RS_DIM_NONE, "output units: si (default) or us"},
     {"json", RS_OPTION_FLAG, RS_DIM_NONE, "print summary.json to standard output"},
     {"plot", RS_OPTION_FLAG, RS_DIM_NONE,
@@ -58,6 +58,14 @@ void rs_help_run(FILE *out)
     rs_option_value values[RUN_OPTION_COUNT];
     rs_option_set set = {"run", run_options, RUN_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --units us",
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --set launch.speed=33.5mph \\",
+        "    --set vehicle.template.track=1.55m --out out --plot --report",
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --robustness 50 --threads 2 --units us",
+        "rollsim run configs/scenarios/curb-trip-sedan.yaml --json",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 static void picture_written(void *data, const char *path)

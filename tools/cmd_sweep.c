@@ -56,6 +56,11 @@ void rs_help_sweep(FILE *out)
     rs_option_value values[SWEEP_OPTION_COUNT];
     rs_option_set set = {"sweep", sweep_options, SWEEP_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim sweep configs/scenarios/j2114-ford-suv.yaml --vary launch.speed=28mph:34mph:13 --out sweep.csv",
+        "rollsim sweep configs/sweeps/j2114-speed-trip-friction.yaml --out grid.csv",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 typedef struct sweep_grid {
