@@ -795,7 +795,8 @@ static void test_calibrate_reads_impact_csvs(void **state)
     residual_named(json, "impact 3 dw");
     cJSON_Delete(json);
     free_run(&run);
-    /* The measured values as read: impact 1's v_y,i 29.5 mph and dw -163 deg/s, in SI. */
+    /* The measured values as read: impact 1's v_y,i 29.5 mph in m/s and dw -163 deg/s, each
+     * with its unit (rates in deg/s). */
     run = run_cli((const char *const[]){
         "calibrate", DEFAULT_SCENARIO, "--targets", ROLLSIM_TEST_DATA "/impacts-2008-01-0178.csv",
         "--free", "vehicle.contact.roof.friction=0.1:0.3", "--starts", "4", "--refine", "1",
@@ -803,12 +804,25 @@ static void test_calibrate_reads_impact_csvs(void **state)
     assert_succeeded(&run);
     char expected[2][64];
     snprintf(expected[0], sizeof expected[0], " %.6g ", 29.5 * 0.44704);
-    snprintf(expected[1], sizeof expected[1], " %.6g ", -163.0 * M_PI / 180.0);
+    snprintf(expected[1], sizeof expected[1], " %.6g ", -163.0);
     const char *vy_line = strstr(run.out, "impact 1 vy"), *dw_line = strstr(run.out, "impact 1 dw");
     assert_non_null(vy_line);
     assert_non_null(dw_line);
     assert_true(strstr(vy_line, expected[0]) && strstr(vy_line, expected[0]) < strchr(vy_line, '\n'));
     assert_true(strstr(dw_line, expected[1]) && strstr(dw_line, expected[1]) < strchr(dw_line, '\n'));
+    assert_true(strstr(vy_line, " m/s ") && strstr(vy_line, " m/s ") < strchr(vy_line, '\n'));
+    assert_true(strstr(dw_line, " deg/s ") && strstr(dw_line, " deg/s ") < strchr(dw_line, '\n'));
+    free_run(&run);
+    /* --units us: mph. */
+    run = run_cli((const char *const[]){
+        "calibrate", DEFAULT_SCENARIO, "--targets", ROLLSIM_TEST_DATA "/impacts-2008-01-0178.csv",
+        "--free", "vehicle.contact.roof.friction=0.1:0.3", "--starts", "4", "--refine", "1",
+        "--units", "us", "--quiet", NULL});
+    assert_succeeded(&run);
+    vy_line = strstr(run.out, "impact 1 vy");
+    assert_non_null(vy_line);
+    assert_true(strstr(vy_line, " mph ") && strstr(vy_line, " 29.5 ") &&
+                strstr(vy_line, " 29.5 ") < strchr(vy_line, '\n'));
     free_run(&run);
 
     /* A simulated rollover, analysed, calibrated against at its own parameters. */
@@ -917,6 +931,90 @@ static void test_sweep_failed_run_is_a_row_and_the_others_run(void **state)
     free_table(&t);
 }
 
+/* The line of text that holds needle, into line ("" when none). */
+static void line_with(const char *text, const char *needle, char *line, size_t size)
+{
+    const char *at = text ? strstr(text, needle) : NULL;
+    line[0] = '\0';
+    if (!at) return;
+    while (at > text && at[-1] != '\n') at--;
+    size_t n = strcspn(at, "\n");
+    snprintf(line, size, "%.*s", (int)(n < size ? n : size - 1), at);
+}
+
+static int count_lines_of(const char *text)
+{
+    int n = 0;
+    for (const char *p = text; p && *p; p++) n += *p == '\n';
+    return n;
+}
+
+/* sweep, montecarlo and calibrate print every value with its unit, in --units' system. */
+static void test_batch_commands_print_units(void **state)
+{
+    (void)state;
+    char line[512];
+    /* calibrate: the paper's 0.45 g in g, its roll rates in deg/s, a parameter on its bound. */
+    cli_run run = run_cli((const char *const[]){
+        "calibrate", DEFAULT_SCENARIO, "--targets", ROLLSIM_CONFIGS "/targets/j2114-ford-suv-paper.yaml",
+        "--free", "vehicle.contact.roof.friction=0.1:0.3", "--free",
+        "vehicle.contact.wheel.friction=0.3:0.6", "--units", "us", "--quiet", NULL});
+    assert_succeeded(&run);
+    line_with(run.out, "average_deceleration ", line, sizeof line);
+    assert_contains(line, " g ");
+    assert_contains(line, " 0.45 ");
+    line_with(run.out, "impact 1 w ", line, sizeof line);
+    assert_contains(line, " deg/s ");
+    assert_contains(line, " -62 ");
+    line_with(run.out, "impact 1 vy ", line, sizeof line);
+    assert_contains(line, " mph ");
+    assert_contains(run.out, "warning: vehicle.contact.roof.friction ends within 1 % of its "
+                             "range's bound 0.1");
+    free_run(&run);
+
+    /* montecarlo: the quantile rows name their units. */
+    run = run_cli((const char *const[]){"montecarlo", DEFAULT_SCENARIO, "--samples", "20",
+                                        "--vary", "launch.speed=normal(31mph,0.5mph)", "--units",
+                                        "us", "--quiet", NULL});
+    assert_succeeded(&run);
+    assert_contains(run.out, "roll distance [ft]");
+    assert_contains(run.out, "average deceleration [g]");
+    assert_contains(run.out, "peak roll rate [deg/s]");
+    free_run(&run);
+    run = run_cli((const char *const[]){"montecarlo", DEFAULT_SCENARIO, "--samples", "20",
+                                        "--vary", "launch.speed=normal(31mph,0.5mph)", "--quiet",
+                                        NULL});
+    assert_succeeded(&run);
+    assert_contains(run.out, "roll distance [m]");
+    free_run(&run);
+
+    /* sweep: one value is one value, outcomes with units; with --units si, speeds in m/s. */
+    run = run_cli((const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary",
+                                        "launch.speed=31.5mph,34mph", "--units", "us", "--quiet",
+                                        NULL});
+    assert_succeeded(&run);
+    assert_contains(run.err, "sweep: 2 runs, 0 failed");
+    assert_contains(run.err, "  launch.speed 31.5 mph: ");
+    assert_true(strstr(run.err, "31.5 to 31.5") == NULL);
+    line_with(run.err, "launch.speed 31.5 mph", line, sizeof line);
+    assert_contains(line, " ft, average deceleration ");
+    assert_contains(line, " g");
+    free_run(&run);
+    run = run_cli((const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary",
+                                        "launch.speed=31.5mph", "--units", "si", "--quiet", NULL});
+    assert_succeeded(&run);
+    assert_contains(run.err, "sweep: 1 run, 0 failed");
+    assert_contains(run.err, "  launch.speed 14.08 m/s: ");
+    free_run(&run);
+    /* Fifty points whose count keeps changing: summarised, not fifty lines. */
+    run = run_cli((const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary",
+                                        "launch.speed=28mph:34mph:50", "--quiet", NULL});
+    assert_succeeded(&run);
+    assert_contains(run.err, "the quarter-turns change");
+    assert_true(count_lines_of(run.err) < 30);
+    free_run(&run);
+}
+
 int main(void)
 {
     rs_sim_init();
@@ -945,6 +1043,7 @@ int main(void)
         WITH_DIR(test_calibrate_unknown_target_key_is_named),
         WITH_DIR(test_calibrate_reads_impact_csvs),
         cmocka_unit_test(test_shipped_targets_read),
+        cmocka_unit_test(test_batch_commands_print_units),
         WITH_DIR(test_sweep_failed_run_is_a_row_and_the_others_run),
     };
 #undef WITH_DIR

@@ -13,6 +13,7 @@
 #include "tools/cli.h"
 #include "tools/csv_cells.h"
 #include "tools/progress.h"
+#include "tools/report.h"
 #include "tools/run_output.h"
 #include "tools/vary.h"
 
@@ -32,6 +33,8 @@ static const rs_option_spec calibrate_options[] = {
     {"refine", RS_OPTION_INTEGER, RS_DIM_NONE, "best points refined locally (default 3)"},
     {"threads", RS_OPTION_INTEGER, RS_DIM_NONE, "threads (default: all cores)"},
     {"json", RS_OPTION_FLAG, RS_DIM_NONE, "print the result as JSON (SI)"},
+    {"units", RS_OPTION_TEXT, RS_DIM_NONE,
+     "printed targets: si (m, m/s; default) or us (ft, mph); g and deg/s in both"},
     {"quiet", RS_OPTION_FLAG, RS_DIM_NONE, "no progress bar"},
 };
 enum { CALIBRATE_OPTION_COUNT = sizeof calibrate_options / sizeof calibrate_options[0] };
@@ -129,6 +132,7 @@ typedef struct calibration {
     int test_count, calibration_count;
     int threads;                /* --threads, 0 for all cores */
     long evaluations;           /* simulations */
+    rs_unit_system units;       /* --units: how targets are printed */
 } calibration;
 
 /* ---- targets ------------------------------------------------------------------------------ */
@@ -503,30 +507,54 @@ static double value_of(const calibration *cal, int k, const double *x)
 
 /* ---- the single form's report ------------------------------------------------------------- */
 
+static double near_bound(const calibration *cal, int k, const double *x);
+static rs_dimension target_dimension(target_kind kind);
+static double printed(const target *t, double value_si, rs_unit_system u);
+static const char *target_unit(const target *t, rs_unit_system u);
+
+/* A warning for each parameter that ended on (within 1 % of) its range's bound. */
+static void print_bound_warnings(FILE *out, const calibration *cal, const double *x)
+{
+    for (int k = 0; k < cal->free_count; k++) {
+        double end = near_bound(cal, k, x);
+        if (!isnan(end))
+            fprintf(out, "  warning: %s ends within 1 %% of its range's bound %g%s%s: the best "
+                         "fit may lie beyond it (widen the range if the physics allows)\n",
+                    cal->free[k].key, end, cal->free[k].unit[0] ? " " : "", cal->free[k].unit);
+    }
+}
+
 static void print_result(FILE *out, const calibration *cal, const double *x, double chi2,
                          const rs_batch_result *r)
 {
     const test_case *test = &cal->tests[0];
     fprintf(out, "calibration: %ld simulations, chi^2 %.4g\n\nparameters\n", cal->evaluations, chi2);
-    for (int k = 0; k < cal->free_count; k++)
-        fprintf(out, "  %-40s %12.6g %s   (free in %g .. %g %s)\n", cal->free[k].key,
-                value_of(cal, k, x), cal->free[k].unit, cal->free[k].values[0],
-                cal->free[k].values[1], cal->free[k].unit);
-    fprintf(out, "\n  %-28s %14s %14s %12s   (SI)\n", "target", "measured", "simulated", "residual/unc");
+    for (int k = 0; k < cal->free_count; k++) {
+        const char *unit = cal->free[k].unit, *space = unit[0] ? " " : "";
+        fprintf(out, "  %-40s %12.6g%s%s   (free in %g .. %g%s%s)\n", cal->free[k].key,
+                value_of(cal, k, x), space, unit, cal->free[k].values[0], cal->free[k].values[1],
+                space, unit);
+    }
+    print_bound_warnings(out, cal, x);
+    rs_unit_system u = cal->units;
+    fprintf(out, "\n  %-28s %-6s %14s %12s %14s %12s\n", "target", "unit", "measured",
+            "uncertainty", "simulated", "residual/unc");
     bool within = true;
     for (int i = 0; i < test->target_count; i++) {
         const target *t = &test->targets[i];
         bool missing;
         double s = simulated(t, r, &missing), z = (s - t->value) / t->uncertainty;
         within = within && !missing && fabs(z) <= 1.0;
-        if (missing) fprintf(out, "  %-28s %14.6g %14s %12s\n", t->name, t->value, "(none)", "-");
-        else fprintf(out, "  %-28s %14.6g %14.6g %+12.2f\n", t->name, t->value, s, z);
+        fprintf(out, "  %-28s %-6s %14.6g %12.4g ", t->name, target_unit(t, u),
+                printed(t, t->value, u), printed(t, t->uncertainty, u));
+        if (missing) fprintf(out, "%14s %12s\n", "(none)", "-");
+        else fprintf(out, "%14.6g %+12.2f\n", printed(t, s, u), z);
     }
     if (test->rest >= 0) {
         bool same = (int)r->outcome.rest_orientation == test->rest;
         within = within && same;
-        fprintf(out, "  %-28s %14s %14s %12s\n", "rest_orientation",
-                rs_rest_orientation_name((rs_rest_orientation)test->rest),
+        fprintf(out, "  %-28s %-6s %14s %12s %14s %12s\n", "rest_orientation", "",
+                rs_rest_orientation_name((rs_rest_orientation)test->rest), "-",
                 rs_rest_orientation_name(r->outcome.rest_orientation), same ? "match" : "MISMATCH");
     }
     fprintf(out, "\nevery target within its uncertainty: %s\n", within ? "yes" : "no");
@@ -572,7 +600,21 @@ static cJSON *result_json(const calibration *cal, const double *x, double chi2,
 /* ---- the library's report ----------------------------------------------------------------- */
 
 /* The SI unit a target's value is printed in. */
-static const char *target_unit(target_kind kind)
+static rs_dimension target_dimension(target_kind kind)
+{
+    switch (kind) {
+    case T_QUARTER_TURNS: return RS_DIM_NONE;
+    case T_ROLL_DISTANCE: case T_TRAVEL_DISTANCE: return RS_DIM_LENGTH;
+    case T_DURATION: case T_IMPACT_TIME: return RS_DIM_TIME;
+    case T_AVERAGE_DECELERATION: case T_AVERAGE_DECELERATION_DISTANCE:
+        return RS_DIM_ACCELERATION;
+    case T_PEAK_ROLL_RATE: case T_IMPACT_W: case T_IMPACT_DW: return RS_DIM_ANGULAR_RATE;
+    default: return RS_DIM_SPEED;
+    }
+}
+
+/* The SI unit of a target's value, as --json gives it. */
+static const char *target_si_unit(target_kind kind)
 {
     switch (kind) {
     case T_QUARTER_TURNS: return "";
@@ -582,6 +624,18 @@ static const char *target_unit(target_kind kind)
     case T_PEAK_ROLL_RATE: case T_IMPACT_W: case T_IMPACT_DW: return "rad/s";
     default: return "m/s";
     }
+}
+
+/* A target's value as printed: in g, deg/s, m or ft, m/s or mph, s. */
+static double printed(const target *t, double value_si, rs_unit_system u)
+{
+    return rs_to_outcome_unit(value_si, target_dimension(t->kind), u);
+}
+
+static const char *target_unit(const target *t, rs_unit_system u)
+{
+    const char *unit = rs_outcome_unit(target_dimension(t->kind), u);
+    return unit[0] ? unit : "-";
 }
 
 /* A parameter within 1 % of its range's width of an end: the best fit may lie beyond it. The
@@ -623,7 +677,8 @@ static const char *role_label(const test_case *test)
     return test->held_out ? "held out: not in the total" : "calibration";
 }
 
-static void print_test(FILE *out, int number, const test_case *test, const rs_batch_result *r)
+static void print_test(FILE *out, int number, const test_case *test, const rs_batch_result *r,
+                       rs_unit_system u)
 {
     test_report p = report_of(test, r);
     fprintf(out, "\ntest %d: %s (%s)\n  scenario %s\n  targets  %s\n", number, test->name,
@@ -633,16 +688,16 @@ static void print_test(FILE *out, int number, const test_case *test, const rs_ba
     else
         fprintf(out, "  chi^2 %.4g from %d targets; every target within its uncertainty: %s\n",
                 p.chi2, p.targets, p.within ? "yes" : "no");
-    fprintf(out, "  %-30s %-6s %14s %12s %14s %12s   (SI)\n", "target", "unit", "measured",
+    fprintf(out, "  %-30s %-6s %14s %12s %14s %12s\n", "target", "unit", "measured",
             "uncertainty", "simulated", "residual/unc");
     for (int i = 0; i < test->target_count; i++) {
         const target *t = &test->targets[i];
         bool missing = true;
         double s = r->ok ? simulated(t, r, &missing) : NAN, z = (s - t->value) / t->uncertainty;
-        fprintf(out, "  %-30s %-6s %14.6g %12.4g ", t->name, target_unit(t->kind), t->value,
-                t->uncertainty);
+        fprintf(out, "  %-30s %-6s %14.6g %12.4g ", t->name, target_unit(t, u),
+                printed(t, t->value, u), printed(t, t->uncertainty, u));
         if (missing) fprintf(out, "%14s %12s\n", "(none)", "-");
-        else fprintf(out, "%14.6g %+12.2f\n", s, z);
+        else fprintf(out, "%14.6g %+12.2f\n", printed(t, s, u), z);
     }
     if (test->rest >= 0) {
         bool same = r->ok && (int)r->outcome.rest_orientation == test->rest;
@@ -692,14 +747,8 @@ static void print_library(FILE *out, const calibration *cal, const double *x,
                     value_of(cal, k, x), space, v->unit, v->values[0], v->values[1], space,
                     v->unit);
     }
-    for (int k = 0; k < cal->free_count; k++) {
-        double end = near_bound(cal, k, x);
-        if (!isnan(end))
-            fprintf(out, "  warning: %s ends within 1 %% of its range's bound %g%s%s: the best "
-                         "fit may lie beyond it\n", cal->free[k].key, end,
-                    cal->free[k].unit[0] ? " " : "", cal->free[k].unit);
-    }
-    for (int t = 0; t < cal->test_count; t++) print_test(out, t + 1, &cal->tests[t], &results[t]);
+    print_bound_warnings(out, cal, x);
+    for (int t = 0; t < cal->test_count; t++) print_test(out, t + 1, &cal->tests[t], &results[t], cal->units);
     fprintf(out, "\ntotal chi^2 %.4g from %d targets of %d calibration test%s; every target within "
                  "its uncertainty: %s\n", s.chi2[0], s.targets[0], s.tests[0],
             s.tests[0] == 1 ? "" : "s", s.within[0] ? "yes" : "no");
@@ -737,7 +786,7 @@ static cJSON *test_json(const test_case *test, const rs_batch_result *r)
         double s = r->ok ? simulated(t, r, &missing) : NAN;
         cJSON *x = cJSON_CreateObject();
         cJSON_AddStringToObject(x, "name", t->name);
-        cJSON_AddStringToObject(x, "unit", target_unit(t->kind));
+        cJSON_AddStringToObject(x, "unit", target_si_unit(t->kind));
         cJSON_AddNumberToObject(x, "measured", t->value);
         cJSON_AddNumberToObject(x, "uncertainty", t->uncertainty);
         add_number(x, "simulated", missing ? NAN : s);
@@ -1033,7 +1082,8 @@ int rs_cmd_calibrate(int argc, char **argv, FILE *out, FILE *err)
     } else if (!from_library && !rs_option_is_set(&set, "targets")) {
         fprintf(err, "rollsim calibrate: --targets TARGETS.yaml is required\n");
         status = RS_EXIT_USAGE;
-    } else if (threads < 0 || refine_count < 0 || read_free(&set, cal, err) != 0) {
+    } else if (threads < 0 || refine_count < 0 || read_free(&set, cal, err) != 0 ||
+               rs_read_unit_system(&set, &cal->units, err) != 0) {
         status = RS_EXIT_USAGE;
     }
     cal->threads = threads;

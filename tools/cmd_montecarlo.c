@@ -10,6 +10,7 @@
 #include "tools/batch_stream.h"
 #include "tools/cli.h"
 #include "tools/progress.h"
+#include "tools/report.h"
 
 #define MAX_INPUTS 16   /* --vary; at most RS_BATCH_MAX_ASSIGNMENTS */
 #define MAX_SAMPLES 10000000L
@@ -22,7 +23,9 @@ static const rs_option_spec mc_options[] = {
     {"set", RS_OPTION_LIST, RS_DIM_NONE, "a fixed override for every sample (as for run)"},
     {"out", RS_OPTION_TEXT, RS_DIM_NONE, "write the per-sample CSV here"},
     {"threads", RS_OPTION_INTEGER, RS_DIM_NONE, "threads (default: all cores)"},
-    {"json", RS_OPTION_FLAG, RS_DIM_NONE, "print the summary as JSON"},
+    {"json", RS_OPTION_FLAG, RS_DIM_NONE, "print the summary as JSON (its keys' units)"},
+    {"units", RS_OPTION_TEXT, RS_DIM_NONE,
+     "printed summary: si (m; default) or us (ft); s, g and deg/s in both"},
     {"quiet", RS_OPTION_FLAG, RS_DIM_NONE, "no progress bar"},
     {"resume", RS_OPTION_FLAG, RS_DIM_NONE,
      "continue the interrupted run whose finished rows are in FILE.csv.partial"},
@@ -58,7 +61,7 @@ void rs_help_montecarlo(FILE *out)
     static const char *const examples[] = {
         "rollsim montecarlo configs/scenarios/j2114-ford-suv.yaml --samples 200 --seed 1 \\",
         "    --vary \"launch.speed=normal(31mph,0.5mph)\" \\",
-        "    --vary \"vehicle.contact.roof.friction=uniform(0.12,0.25)\" --out mc.csv",
+        "    --vary \"vehicle.contact.roof.friction=uniform(0.12,0.25)\" --out mc.csv --units us",
         NULL};
     rs_print_examples(out, examples);
 }
@@ -158,6 +161,13 @@ enum { OUTCOMES = 4 };
 static const char *const outcome_names[OUTCOMES] = {"roll_distance_m", "duration_s",
                                                     "average_deceleration_g",
                                                     "peak_roll_rate_degps"};
+/* What the printed table calls them and their dimensions; outcome_value gives them in m, s, g,
+ * deg/s (the names' units), to_si turns that back into SI. */
+static const char *const outcome_labels[OUTCOMES] = {"roll distance", "duration",
+                                                     "average deceleration", "peak roll rate"};
+static const rs_dimension outcome_dims[OUTCOMES] = {RS_DIM_LENGTH, RS_DIM_TIME,
+                                                    RS_DIM_ACCELERATION, RS_DIM_ANGULAR_RATE};
+static const double outcome_to_si[OUTCOMES] = {1.0, 1.0, RS_STANDARD_GRAVITY, M_PI / 180.0};
 static const double quantile_levels[5] = {0.05, 0.25, 0.50, 0.75, 0.95};
 
 static double outcome_value(const rs_batch_result *r, int which)
@@ -225,7 +235,8 @@ static int summarise(const mc_inputs *in, long n, const rs_batch_result *r, mc_s
     return fine ? 0 : -1;
 }
 
-static void print_summary(FILE *out, const mc_inputs *in, const mc_summary *s)
+static void print_summary(FILE *out, const mc_inputs *in, const mc_summary *s,
+                          rs_unit_system u)
 {
     fprintf(out, "Monte Carlo: %ld samples (seed %lu), %ld ran, %ld failed\n\nquarter-turns\n",
             s->samples, in->seed, s->ok, s->samples - s->ok);
@@ -237,11 +248,16 @@ static void print_summary(FILE *out, const mc_inputs *in, const mc_summary *s)
     for (int o = 0; o <= RS_REST_NONE; o++)
         if (s->rest_counts[o])
             fprintf(out, "  %-16s %6.1f %%\n", rs_rest_orientation_name(o), 100.0 * s->rest_counts[o] / total);
-    fprintf(out, "\n  %-24s %10s %10s %10s %10s %10s   most correlated inputs (Spearman)\n",
+    fprintf(out, "\n  %-30s %10s %10s %10s %10s %10s   most correlated inputs (Spearman)\n",
             "outcome", "5 %", "25 %", "50 %", "75 %", "95 %");
     for (int o = 0; o < OUTCOMES; o++) {
-        fprintf(out, "  %-24s", outcome_names[o]);
-        for (int q = 0; q < 5; q++) fprintf(out, " %10.3f", s->quantiles[o][q]);
+        char label[64];
+        snprintf(label, sizeof label, "%s [%s]", outcome_labels[o],
+                 rs_outcome_unit(outcome_dims[o], u));
+        fprintf(out, "  %-30s", label);
+        for (int q = 0; q < 5; q++)
+            fprintf(out, " %10.3f", rs_to_outcome_unit(s->quantiles[o][q] * outcome_to_si[o],
+                                                       outcome_dims[o], u));
         fprintf(out, "  ");
         for (int k = 0; k < in->count && k < 3; k++) {
             size_t idx = s->order[o][k];
@@ -300,6 +316,7 @@ int rs_cmd_montecarlo(int argc, char **argv, FILE *out, FILE *err)
     int threads = (int)threads_option;
     mc_inputs *in = malloc(sizeof *in);
     if (!in) return RS_EXIT_FAILURE;
+    rs_unit_system units = RS_UNITS_SI;
     int status = RS_EXIT_OK;
     if (set.positional_count != 1) {
         fprintf(err, "rollsim montecarlo: give one scenario file; see 'rollsim help montecarlo'\n");
@@ -310,7 +327,7 @@ int rs_cmd_montecarlo(int argc, char **argv, FILE *out, FILE *err)
     } else if (seed < 0 || threads < 0) {
         fprintf(err, "rollsim montecarlo: --seed and --threads must be >= 0\n");
         status = RS_EXIT_USAGE;
-    } else if (read_inputs(&set, in, err) != 0) {
+    } else if (read_inputs(&set, in, err) != 0 || rs_read_unit_system(&set, &units, err) != 0) {
         status = RS_EXIT_USAGE;
     }
     in->seed = (unsigned long)seed;
@@ -363,7 +380,7 @@ int rs_cmd_montecarlo(int argc, char **argv, FILE *out, FILE *err)
                 free(text);
                 cJSON_Delete(json);
             } else {
-                print_summary(out, in, &summary);
+                print_summary(out, in, &summary, units);
             }
             if (summary.ok == 0) {   /* the rows say why; the status says it failed */
                 fprintf(err, "rollsim montecarlo: every one of the %ld samples failed\n",

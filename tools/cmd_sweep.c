@@ -1,4 +1,5 @@
 /* rollsim sweep: a grid over any --set paths, run in parallel, one CSV row per run. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -7,6 +8,7 @@
 #include "tools/batch_stream.h"
 #include "tools/cli.h"
 #include "tools/progress.h"
+#include "tools/report.h"
 #include "tools/sweep_file.h"
 #include "tools/vary.h"
 
@@ -18,6 +20,8 @@ static const rs_option_spec sweep_options[] = {
     {"set", RS_OPTION_LIST, RS_DIM_NONE, "a fixed override for every run (as for run)"},
     {"out", RS_OPTION_TEXT, RS_DIM_NONE, "write the CSV here (default: standard output)"},
     {"threads", RS_OPTION_INTEGER, RS_DIM_NONE, "threads (default: all cores)"},
+    {"units", RS_OPTION_TEXT, RS_DIM_NONE,
+     "the printed digest: si (m) or us (ft, mph); default: outcomes SI, values as typed"},
     {"quiet", RS_OPTION_FLAG, RS_DIM_NONE, "no progress bar"},
     {"resume", RS_OPTION_FLAG, RS_DIM_NONE,
      "continue the interrupted sweep whose finished rows are in FILE.csv.partial"},
@@ -58,7 +62,7 @@ void rs_help_sweep(FILE *out)
     rs_print_option_help(&set, out);
     static const char *const examples[] = {
         "rollsim sweep configs/scenarios/j2114-ford-suv.yaml --vary launch.speed=28mph:34mph:13 --out sweep.csv",
-        "rollsim sweep configs/sweeps/j2114-speed-trip-friction.yaml --out grid.csv",
+        "rollsim sweep configs/sweeps/j2114-speed-trip-friction.yaml --out grid.csv --units us",
         NULL};
     rs_print_examples(out, examples);
 }
@@ -140,41 +144,169 @@ static void write_inputs(FILE *out, const void *data, long row)
         fprintf(out, v ? ",%.12g" : "%.12g", g->vary[v].values[at[v]]);
 }
 
-/* For one --vary: the stretches of values with the same quarter-turns. Otherwise: how many runs
- * gave each count. */
-static void print_digest(FILE *out, const sweep_grid *g, const rs_batch_result *results)
+/* ---- the digest --------------------------------------------------------------------------- */
+
+/* How a varied key's values are printed: as typed, or with --units in that system's unit. */
+typedef struct value_display {
+    double scale;                /* printed = typed value * scale */
+    char unit[RS_VARY_UNIT_MAX];
+} value_display;
+
+static value_display display_of(const rs_vary *v, bool convert, rs_unit_system u)
 {
-    long failed = 0;
-    for (long i = 0; i < g->runs; i++) failed += !results[i].ok;
-    fprintf(out, "sweep: %ld runs, %ld failed\n", g->runs, failed);
-    if (g->count == 1) {
-        const rs_vary *v = &g->vary[0];
-        long i = 0;
-        while (i < g->runs) {
-            long j = i;
-            while (j + 1 < g->runs && results[j + 1].ok == results[i].ok &&
-                   (!results[i].ok ||
-                    results[j + 1].outcome.quarter_turns == results[i].outcome.quarter_turns))
-                j++;
-            if (results[i].ok)
-                fprintf(out, "  %s %g to %g%s: %d quarter-turns\n", v->key, v->values[i],
-                        v->values[j], v->unit, results[i].outcome.quarter_turns);
-            else
-                fprintf(out, "  %s %g to %g%s: failed (%s)\n", v->key, v->values[i], v->values[j],
-                        v->unit, results[i].error);
-            i = j + 1;
-        }
+    value_display d = {1.0, ""};
+    snprintf(d.unit, sizeof d.unit, "%s", v->unit);
+    if (!convert || !v->unit[0]) return d;
+    for (int dim = RS_DIM_LENGTH; dim < RS_DIM_COUNT; dim++) {
+        double si;
+        if (rs_unit_scale(v->unit, (rs_dimension)dim, &si) != 0) continue;
+        d.scale = rs_to_outcome_unit(si, (rs_dimension)dim, u);
+        snprintf(d.unit, sizeof d.unit, "%s", rs_outcome_unit((rs_dimension)dim, u));
+        break;
+    }
+    return d;
+}
+
+/* "28 to 30 mph", or "31.5 mph" for one value. */
+static const char *value_range(char *buf, size_t size, double lo, double hi, const char *unit)
+{
+    const char *space = unit[0] ? " " : "";
+    if (lo == hi) snprintf(buf, size, "%.4g%s%s", lo, space, unit);
+    else snprintf(buf, size, "%.4g to %.4g%s%s", lo, hi, space, unit);
+    return buf;
+}
+
+/* What the runs first..last that `member` picks have in common: their count and the ranges of
+ * roll distance and average deceleration. */
+typedef struct run_group {
+    long runs;
+    double distance[2], deceleration[2];   /* SI: lowest, highest */
+} run_group;
+
+static void add_to_group(run_group *g, const rs_batch_result *r)
+{
+    double d = r->outcome.roll_distance, a = r->outcome.average_deceleration;
+    if (g->runs++ == 0) {
+        g->distance[0] = g->distance[1] = d;
+        g->deceleration[0] = g->deceleration[1] = a;
         return;
     }
+    g->distance[0] = fmin(g->distance[0], d);
+    g->distance[1] = fmax(g->distance[1], d);
+    g->deceleration[0] = fmin(g->deceleration[0], a);
+    g->deceleration[1] = fmax(g->deceleration[1], a);
+}
+
+static void print_group_outcome(FILE *out, const run_group *g, rs_unit_system u)
+{
+    char distance[64], deceleration[64];
+    value_range(distance, sizeof distance, rs_to_outcome_unit(g->distance[0], RS_DIM_LENGTH, u),
+                rs_to_outcome_unit(g->distance[1], RS_DIM_LENGTH, u),
+                rs_outcome_unit(RS_DIM_LENGTH, u));
+    value_range(deceleration, sizeof deceleration,
+                rs_to_outcome_unit(g->deceleration[0], RS_DIM_ACCELERATION, u),
+                rs_to_outcome_unit(g->deceleration[1], RS_DIM_ACCELERATION, u), "g");
+    fprintf(out, ", roll distance %s, average deceleration %s", distance, deceleration);
+}
+
+static const char *runs_word(long n) { return n == 1 ? "run" : "runs"; }
+
+/* Stretches along the one varied key with the same quarter-turns (or the same failure). */
+static long count_stretches(const sweep_grid *g, const rs_batch_result *r)
+{
+    long stretches = 0;
+    for (long i = 0; i < g->runs; i++)
+        if (i == 0 || r[i].ok != r[i - 1].ok ||
+            (r[i].ok && r[i].outcome.quarter_turns != r[i - 1].outcome.quarter_turns))
+            stretches++;
+    return stretches;
+}
+
+static void print_stretches(FILE *out, const sweep_grid *g, const rs_batch_result *results,
+                            const value_display *d, rs_unit_system u)
+{
+    const rs_vary *v = &g->vary[0];
+    long i = 0;
+    while (i < g->runs) {
+        long j = i;
+        while (j + 1 < g->runs && results[j + 1].ok == results[i].ok &&
+               (!results[i].ok ||
+                results[j + 1].outcome.quarter_turns == results[i].outcome.quarter_turns))
+            j++;
+        char values[96], count[32] = "";
+        value_range(values, sizeof values, v->values[i] * d->scale, v->values[j] * d->scale,
+                    d->unit);
+        if (j > i) snprintf(count, sizeof count, " (%ld runs)", j - i + 1);
+        if (results[i].ok) {
+            run_group group = {0};
+            for (long k = i; k <= j; k++) add_to_group(&group, &results[k]);
+            int q = results[i].outcome.quarter_turns;
+            fprintf(out, "  %s %s%s: %d quarter-turn%s", v->key, values, count, q,
+                    q == 1 ? "" : "s");
+            print_group_outcome(out, &group, u);
+            fprintf(out, "\n");
+        } else {
+            fprintf(out, "  %s %s%s: failed (%s)\n", v->key, values, count, results[i].error);
+        }
+        i = j + 1;
+    }
+}
+
+/* How many runs gave each quarter-turn count, with their outcome ranges and, for one varied
+ * key, the range of its values that gave it. */
+static void print_by_count(FILE *out, const sweep_grid *g, const rs_batch_result *results,
+                           const value_display *d, rs_unit_system u)
+{
     int max = 0;
     for (long i = 0; i < g->runs; i++)
         if (results[i].ok && results[i].outcome.quarter_turns > max)
             max = results[i].outcome.quarter_turns;
     for (int q = 0; q <= max; q++) {
-        long n = 0;
-        for (long i = 0; i < g->runs; i++) n += results[i].ok && results[i].outcome.quarter_turns == q;
-        if (n) fprintf(out, "  %d quarter-turns: %ld runs\n", q, n);
+        run_group group = {0};
+        double lo = INFINITY, hi = -INFINITY;
+        for (long i = 0; i < g->runs; i++) {
+            if (!results[i].ok || results[i].outcome.quarter_turns != q) continue;
+            add_to_group(&group, &results[i]);
+            if (g->count == 1) {
+                lo = fmin(lo, g->vary[0].values[i]);
+                hi = fmax(hi, g->vary[0].values[i]);
+            }
+        }
+        if (group.runs == 0) continue;
+        fprintf(out, "  %d quarter-turn%s: %ld %s", q, q == 1 ? "" : "s", group.runs,
+                runs_word(group.runs));
+        if (g->count == 1) {
+            char values[96];
+            fprintf(out, ", %s %s %s", g->vary[0].key, lo == hi ? "at" : "within",
+                    value_range(values, sizeof values, lo * d->scale, hi * d->scale, d->unit));
+        }
+        print_group_outcome(out, &group, u);
+        fprintf(out, "\n");
     }
+}
+
+enum { MAX_LISTED_STRETCHES = 12 };
+
+/* For one --vary: the stretches of values with the same quarter-turns, or when the count
+ * changes too often to list, how many runs gave each. Otherwise how many runs gave each. */
+static void print_digest(FILE *out, const sweep_grid *g, const rs_batch_result *results,
+                         bool convert, rs_unit_system u)
+{
+    long failed = 0;
+    for (long i = 0; i < g->runs; i++) failed += !results[i].ok;
+    fprintf(out, "sweep: %ld %s, %ld failed\n", g->runs, runs_word(g->runs), failed);
+    value_display d = display_of(&g->vary[0], convert, u);
+    if (g->count == 1) {
+        long stretches = count_stretches(g, results);
+        if (stretches <= MAX_LISTED_STRETCHES) {
+            print_stretches(out, g, results, &d, u);
+            return;
+        }
+        fprintf(out, "  the quarter-turns change %ld times along %s: the runs by count (each "
+                     "run is a row of the CSV; rollsim plot draws them)\n", stretches - 1,
+                g->vary[0].key);
+    }
+    print_by_count(out, g, results, &d, u);
 }
 
 static int sweep(rs_option_set *options, FILE *out, FILE *err)
@@ -189,6 +321,8 @@ static int sweep(rs_option_set *options, FILE *out, FILE *err)
         fprintf(err, "rollsim sweep: give one scenario or sweep file; see 'rollsim help sweep'\n");
         return RS_EXIT_USAGE;
     }
+    rs_unit_system units;
+    if (rs_read_unit_system(&set, &units, err) != 0) return RS_EXIT_USAGE;
     if (read_grid(&set, &grid, err) != 0) {
         for (int v = 0; v < grid.count; v++) rs_vary_free(&grid.vary[v]);
         return RS_EXIT_USAGE;
@@ -233,7 +367,7 @@ static int sweep(rs_option_set *options, FILE *out, FILE *err)
         rs_progress_finish(&progress);
     }
     if (status == RS_EXIT_OK) {
-        print_digest(path ? out : err, &grid, results);
+        print_digest(path ? out : err, &grid, results, rs_option_is_set(&set, "units"), units);
         long ok = 0;
         for (long i = 0; i < grid.runs; i++) ok += results[i].ok;
         if (ok == 0) {   /* nothing came of it: the rows say why, the status says it failed */

@@ -28,3 +28,19 @@ void rs_report_number_row(FILE *out, const char *label, double value, int decima
 {
     fprintf(out, "  %-*s %12.*f\n", LABEL_WIDTH, label, decimals, value);
 }
+
+const char *rs_outcome_unit(rs_dimension dim, rs_unit_system sys)
+{
+    if (dim == RS_DIM_NONE) return "";
+    if (dim == RS_DIM_LENGTH) return sys == RS_UNITS_US ? "ft" : "m";
+    if (dim == RS_DIM_ACCELERATION) return "g";
+    return rs_output_unit(dim, sys);
+}
+
+double rs_to_outcome_unit(double value_si, rs_dimension dim, rs_unit_system sys)
+{
+    if (dim == RS_DIM_NONE) return value_si;
+    if (dim == RS_DIM_LENGTH) return sys == RS_UNITS_US ? value_si / 0.3048 : value_si;
+    if (dim == RS_DIM_ACCELERATION) return value_si / RS_STANDARD_GRAVITY;
+    return rs_to_output(value_si, dim, sys);
+}

@@ -20,4 +20,10 @@ void rs_report_number_row(FILE *out, const char *label, double value, int decima
 const char *rs_format_quantity(char *buf, size_t size, double value_si, rs_dimension dim,
                                rs_unit_system sys, int decimals);
 
+/* How a batch's outcomes are printed (sweep, Monte Carlo, calibration): distances in m or ft,
+ * speeds in m/s or mph, decelerations in g, rates in deg/s, times in s; other dimensions as
+ * rs_output_unit. "" for RS_DIM_NONE. */
+const char *rs_outcome_unit(rs_dimension dim, rs_unit_system sys);
+double rs_to_outcome_unit(double value_si, rs_dimension dim, rs_unit_system sys);
+
 #endif
