@@ -309,6 +309,11 @@ const char *rs_dimension_name(rs_dimension dim)
     return dim_valid(dim) ? k_dim_names[dim] : "unknown dimension";
 }
 
+const char *rs_dimension_article(rs_dimension dim)
+{
+    return strchr("aeiou", rs_dimension_name(dim)[0]) ? "an" : "a";
+}
+
 const char *rs_dimension_units(rs_dimension dim)
 {
     return dim_valid(dim) ? k_dim_units[dim] : "";

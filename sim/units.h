@@ -31,6 +31,9 @@ typedef enum rs_unit_system { RS_UNITS_SI = 0, RS_UNITS_US } rs_unit_system;
 /* "length", "speed", ...: for messages. */
 const char *rs_dimension_name(rs_dimension dim);
 
+/* "a" or "an", as goes before the dimension's name: "an angle", "a length". */
+const char *rs_dimension_article(rs_dimension dim);
+
 /* The units accepted for a dimension, for messages: "m/s, km/h, kph, mph, ft/s". */
 const char *rs_dimension_units(rs_dimension dim);
 

@@ -870,7 +870,7 @@ static void test_reads_a_tracked_csv(void **state)
     if (run.status != RS_EXIT_OK) fail_msg("status %d: %s", run.status, run.err);
     assert_contains(run.out, "149 samples every 10 ms");
     assert_contains(run.out, "1 row with an empty cell left out as missing samples (line 82)");
-    assert_contains(run.out, "1 gap (1 samples missing)");
+    assert_contains(run.out, "1 gap (1 sample missing)");
     assert_contains(run.out, "roll was wrapped: unwrapped, 1 jump of 360 deg removed");
     assert_contains(run.out, "step dt 40 ms (4 sampling periods)");
     assert_contains(run.out, "impacts: 0 where F_vertical/W > 1.5");

@@ -1139,6 +1139,37 @@ static void test_run_unknown_set_path_is_named(void **state)
                                          "vehicle.template.track", NULL});
 }
 
+/* The printed outcome: each quarter-turn's deceleration labelled, what a 0.00 g one means, and
+ * an energy account that adds up with its signs as printed. */
+static void test_run_report_segments_and_energy_add_up(void **state)
+{
+    (void)state;
+    cli_run run = run_cli((const char *const[]){"run", RUN_SCENARIO, NULL});
+    assert_succeeded(&run);
+    assert_contains(run.out, "deceleration per quarter-turn (horizontal speed lost over it): "
+                             "qt 1: ");
+    assert_contains(run.out, ", qt 4: ");
+    assert_contains(run.out, ", to rest: ");
+    assert_true(strstr(run.out, "qt 5:") == NULL);   /* 4 quarter-turns, then to rest */
+    assert_contains(run.out, "0.00 g: the horizontal speed held through that quarter-turn");
+    assert_true(strstr(run.out, "-0.00") == NULL);
+    assert_contains(run.out, "peak roll rate");
+    const char *line = strstr(run.out, "energy: initial ");
+    assert_non_null(line);
+    double initial, final_energy, impacts, contact, drift;
+    char sign, word[8];
+    int n = sscanf(line, "energy: initial %lf J = final %lf J + impacts %lf J + sustained contact "
+                         "%lf J %c integration %7s %lf J", &initial, &final_energy, &impacts,
+                   &contact, &sign, word, &drift);
+    if (n != 7) fail_msg("energy line not as expected: %.200s", line);
+    assert_true((sign == '+' && strcmp(word, "loss") == 0) ||
+                (sign == '-' && strcmp(word, "gain") == 0));
+    assert_true(drift >= 0.0);
+    double sum = final_energy + impacts + contact + (sign == '+' ? drift : -drift);
+    assert_close(sum, initial, 2.5);   /* each term rounded to 1 J */
+    free_run(&run);
+}
+
 static void test_help_run_mentions_set(void **state)
 {
     (void)state;
@@ -1236,6 +1267,7 @@ int main(void)
                                         remove_temp_dir),
         cmocka_unit_test(test_run_unknown_set_path_is_named),
         cmocka_unit_test(test_help_run_mentions_set),
+        cmocka_unit_test(test_run_report_segments_and_energy_add_up),
         cmocka_unit_test(test_bench_three_runs_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -640,6 +640,61 @@ static void test_gltf_out_file_and_vehicle_file(void **state)
     free_glb(&g);
 }
 
+static int base64_value(char c)
+{
+    const char *digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const char *at = strchr(digits, c);
+    return c && at ? (int)(at - digits) : -1;
+}
+
+/* --out FILE.gltf: glTF JSON whose buffer is the .glb's BIN chunk, embedded as base64; a name
+ * that is neither .glb nor .gltf is refused. */
+static void test_gltf_json_with_embedded_buffer(void **state)
+{
+    (void)state;
+    const char *binary = in_dir("same.glb"), *text_file = in_dir("same.gltf");
+    cli_run run = run_cli((const char *const[]){"export", the.path, "--out", binary, NULL});
+    assert_succeeded(&run);
+    free_run(&run);
+    run = run_cli((const char *const[]){"export", the.path, "--out", text_file, NULL});
+    assert_succeeded(&run);
+    assert_contains(run.out, "glTF 2.0 JSON (buffer embedded, base64)");
+    free_run(&run);
+    glb g = load_glb(binary);
+    char *text = read_text(text_file);
+    assert_true(text[0] == '{');
+    cJSON *json = cJSON_Parse(text);
+    free(text);
+    assert_non_null(json);
+    const cJSON *buffer = cJSON_GetArrayItem(item(json, "buffers"), 0);
+    const char *uri = string_of(buffer, "uri");
+    const char *prefix = "data:application/octet-stream;base64,";
+    assert_true(strncmp(uri, prefix, strlen(prefix)) == 0);
+    const char *digits = uri + strlen(prefix);
+    size_t length = strlen(digits), decoded = 0;
+    assert_int_equal(length % 4, 0);
+    assert_int_equal(number(buffer, "byteLength"), (int)g.bin_length);
+    for (size_t i = 0; i < length; i += 4) {
+        int v[4];
+        for (int k = 0; k < 4; k++) v[k] = digits[i + k] == '=' ? 0 : base64_value(digits[i + k]);
+        for (int k = 0; k < 4; k++) assert_true(v[k] >= 0);
+        unsigned char bytes[3] = {(unsigned char)(v[0] << 2 | v[1] >> 4),
+                                  (unsigned char)(v[1] << 4 | v[2] >> 2),
+                                  (unsigned char)(v[2] << 6 | v[3])};
+        int count = digits[i + 2] == '=' ? 1 : digits[i + 3] == '=' ? 2 : 3;
+        for (int k = 0; k < count; k++, decoded++)
+            if (g.bin[decoded] != bytes[k]) fail_msg("buffer byte %zu differs", decoded);
+    }
+    assert_int_equal(decoded, g.bin_length);
+    assert_int_equal(cJSON_GetArraySize(item(json, "meshes")),
+                     cJSON_GetArraySize(item(g.json, "meshes")));
+    cJSON_Delete(json);
+    free_glb(&g);
+    run = run_cli((const char *const[]){"export", the.path, "--out", in_dir("scene.obj"), NULL});
+    expect_failure(&run, RS_EXIT_USAGE,
+                   (const char *const[]){"--out", "scene.obj", "FILE.glb", "FILE.gltf", NULL});
+}
+
 /* A run with --set records it in summary.json, and export (and plot) rebuild that vehicle: a
  * wider track moves the wheels out in the .glb as in the scenario loaded with the same --set. */
 static void test_export_uses_the_runs_overrides(void **state)
@@ -733,15 +788,13 @@ static void check_csv_anim(const char *file, double length_unit, const char *uni
     char **lines = malloc((size_t)max * sizeof *lines);
     assert_non_null(lines);
     int n = split_lines(text, lines, max);
-    /* The comment line states the units and the rotation order; then the header. */
-    assert_true(lines[0][0] == '#');
-    assert_contains(lines[0], "Time [s]");
-    assert_contains(lines[0], unit_name);
-    assert_contains(lines[0], "[deg]");
-    assert_contains(lines[0], "intrinsic z-y-x");
-    assert_contains(lines[0], "'XYZ'");
-    assert_string_equal(lines[1], "Time,X,Y,Z,Roll,Pitch,Yaw");
-    assert_int_equal(n - 2, the.rows);
+    /* One header row with the units in the names (what pandas.read_csv takes by default),
+     * then a row per sample. */
+    char header[96];
+    snprintf(header, sizeof header, "Time_s,X_%s,Y_%s,Z_%s,Roll_deg,Pitch_deg,Yaw_deg", unit_name,
+             unit_name, unit_name);
+    assert_string_equal(lines[0], header);
+    assert_int_equal(n - 1, the.rows);
 
     /* Rows against the trajectory: time and position; pitch and yaw (mod 360) as there; the
      * three angles composed in the stated order give the trajectory's quaternion. */
@@ -749,7 +802,7 @@ static void check_csv_anim(const char *file, double length_unit, const char *uni
     for (int k = 0; k < 5; k++) {
         int i = picks[k];
         double v[7], q[4];
-        parse_row(lines[2 + i], v);
+        parse_row(lines[1 + i], v);
         const double *row = the.row[i];
         assert_close(v[0], row[0], 1e-9);
         for (int a = 0; a < 3; a++) assert_close(v[1 + a], row[1 + a] / length_unit, 2e-6);
@@ -839,7 +892,7 @@ static void test_csv_anim_header_rows_and_values(void **state)
     assert_contains(run.out, "animation.csv");
     assert_string_equal(run.err, "");
     free_run(&run);
-    check_csv_anim(in_dir("animation.csv"), 1.0, "[m]");
+    check_csv_anim(in_dir("animation.csv"), 1.0, "m");
 }
 
 static void test_csv_anim_units_us_gives_feet(void **state)
@@ -850,7 +903,7 @@ static void test_csv_anim_units_us_gives_feet(void **state)
                                                 "--units", "us", "--out", file, NULL});
     assert_succeeded(&run);
     free_run(&run);
-    check_csv_anim(file, FOOT, "[ft]");
+    check_csv_anim(file, FOOT, "ft");
 }
 
 /* A trajectory.csv of an older rollsim (no qw..qz) in feet, with a repeated time: the Euler
@@ -874,16 +927,16 @@ static void test_old_trajectory_without_quaternions(void **state)
     snprintf(path, sizeof path, "%s/animation.csv", dir);
     char *text = read_text(path);
     char *lines[8];
-    assert_int_equal(split_lines(text, lines, 8), 6);
+    assert_int_equal(split_lines(text, lines, 8), 5);
     double v[7];
-    parse_row(lines[5], v);
+    parse_row(lines[4], v);
     const double expected[7] = {0.002, 2.0 * FOOT, 0.0, 4.0 * FOOT, -200.0, 0.0, 10.0};
     for (int i = 0; i < 7; i++) assert_close(v[i], expected[i], 2e-4);
     free(text);
 
     run = run_cli((const char *const[]){"export", dir, "--vehicle", RUN_VEHICLE, NULL});
     assert_succeeded(&run);
-    assert_contains(run.out, "1 repeated sample times moved");
+    assert_contains(run.out, "1 repeated sample time moved");
     free_run(&run);
     snprintf(path, sizeof path, "%s/rollover.glb", dir);
     glb g = load_glb(path);
@@ -980,6 +1033,7 @@ int main(void)
         cmocka_unit_test(test_gltf_nodes_root_vehicle_parts_ground),
         cmocka_unit_test(test_gltf_meshes_are_the_parts),
         cmocka_unit_test(test_gltf_out_file_and_vehicle_file),
+        cmocka_unit_test(test_gltf_json_with_embedded_buffer),
         cmocka_unit_test(test_export_uses_the_runs_overrides),
         cmocka_unit_test(test_run_title_names_the_overrides),
         cmocka_unit_test(test_csv_anim_header_rows_and_values),

@@ -637,9 +637,24 @@ static void test_plot_bad_options_are_usage_errors(void **state)
           (const char *const[]){"--out", "not a directory", NULL});
 }
 
+static void test_varied_axis_labels(void **state)
+{
+    (void)state;
+    char label[128];
+    rs_plot_varied_label("launch.speed[mph]", label, sizeof label);
+    assert_string_equal(label, "launch.speed [mph]");
+    rs_plot_varied_label("vehicle.contact.roof.friction", label, sizeof label);
+    assert_string_equal(label, "vehicle.contact.roof.friction");
+    rs_plot_varied_label("vehicle.parts.roof.restitution", label, sizeof label);
+    assert_string_equal(label, "vehicle.parts.roof.restitution");
+    rs_plot_varied_label("vehicle.template.track", label, sizeof label);
+    assert_string_equal(label, "vehicle.template.track [SI]");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_varied_axis_labels),
         cmocka_unit_test(test_help_plot_tells_the_pictures_and_options),
         cmocka_unit_test(test_plot_run_directory_writes_three_pngs),
         cmocka_unit_test(test_plot_defaults_to_the_run_directory),

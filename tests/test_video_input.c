@@ -297,6 +297,8 @@ static void test_bad_video_input_is_named(void **state)
                                              "t,y,z,roll\ns,m,deg,deg\n0,0,1,0\n0.1,0,1,0\n");
     expect_error((const char *const[]){"analyze", wrong_unit, NULL}, RS_EXIT_FAILURE,
                  "wrong-unit.csv: line 2: column 'z': unit 'deg' is not a length unit");
+    expect_error((const char *const[]){"analyze", path, "--input-units", "s,m,ft", NULL},
+                 RS_EXIT_USAGE, "'ft' is not an angle unit");
     const char *no_roll = write_temp_file(dir, "no-roll.csv", "t,y,z\ns,m,m\n0,0,1\n0.1,0,1\n");
     expect_error((const char *const[]){"analyze", no_roll, NULL}, RS_EXIT_FAILURE,
                  "no-roll.csv: line 1: no column 'x_UNIT'");

@@ -281,9 +281,9 @@ static int column_unit(const rs_csv_cells *t, const table_layout *layout, const 
     if (unit) {
         char symbol[32];
         if (rs_unit_scale(unit_symbol(unit, symbol, sizeof symbol), dim, scale) == 0) return 0;
-        return rs_error(err, errlen, "%s: line %d: column '%s': unit '%s' is not a %s unit "
+        return rs_error(err, errlen, "%s: line %d: column '%s': unit '%s' is not %s %s unit "
                         "(expected one of %s)", path, line_of(layout, layout->units_row), name,
-                        unit, rs_dimension_name(dim), rs_dimension_units(dim));
+                        unit, rs_dimension_article(dim), rs_dimension_name(dim), rs_dimension_units(dim));
     }
     if (spec->has_input_units) {
         *scale = input_scale(spec, dim);
@@ -316,9 +316,9 @@ static int locate_pose_column(const rs_csv_cells *t, const table_layout *layout,
     if (spec->names[q])
         return rs_error(err, errlen, "%s: line %d: no column '%s' (from --columns)", path,
                         line_of(layout, 0), name);
-    return rs_error(err, errlen, "%s: line %d: no column '%s_UNIT' with a %s unit (%s_%s, ...; "
+    return rs_error(err, errlen, "%s: line %d: no column '%s_UNIT' with %s %s unit (%s_%s, ...; "
                     "or name the columns with --columns; planar data: t, y, z, roll only)", path,
-                    line_of(layout, 0), name, rs_dimension_name(dim), name,
+                    line_of(layout, 0), name, rs_dimension_article(dim), rs_dimension_name(dim), name,
                     dim == RS_DIM_TIME ? "s" : dim == RS_DIM_LENGTH ? "m" : "deg");
 }
 
@@ -485,7 +485,8 @@ static int read_column_spec(const rs_option_set *set, column_spec *spec, FILE *e
          word = strtok_r(NULL, ",", &save), n++)
         if (n >= 3 || rs_unit_scale(word, dims[n], &spec->input_scale[n]) != 0) {
             fprintf(err, "rollsim analyze: --input-units: expected TIME,LENGTH,ANGLE units "
-                         "such as s,ft,deg; '%s' is not a %s unit\n", word,
+                         "such as s,ft,deg; '%s' is not %s %s unit\n", word,
+                    n < 3 ? rs_dimension_article(dims[n]) : "a",
                     n < 3 ? rs_dimension_name(dims[n]) : "fourth");
             return -1;
         }
@@ -625,8 +626,8 @@ static double sim_cell(const rs_csv_cells *t, const char *path, int row, const c
     if (*failed) return NAN;
     int c = rs_csv_unit_column(t, base, dim, &scale);
     if (c < 0) {
-        *failed = rs_error(err, errlen, "%s: line 1: no column '%s_UNIT' with a %s unit", path,
-                           base, rs_dimension_name(dim));
+        *failed = rs_error(err, errlen, "%s: line 1: no column '%s_UNIT' with %s %s unit", path,
+                           base, rs_dimension_article(dim), rs_dimension_name(dim));
         return NAN;
     }
     const char *text = rs_csv_text(t, row, c);
@@ -805,9 +806,9 @@ static void print_sampling(FILE *out, const analysis *a)
     }
     if (s->break_count == 0) fprintf(out, "  even sampling: no gaps, no uneven intervals\n");
     else
-        fprintf(out, "  %d gap%s (%d samples missing) and %d uneven interval%s; no estimate "
+        fprintf(out, "  %d gap%s (%d sample%s missing) and %d uneven interval%s; no estimate "
                      "reaches across them:\n", sp->gap_count, sp->gap_count == 1 ? "" : "s",
-                sp->missing_count, sp->uneven_count, sp->uneven_count == 1 ? "" : "s");
+                sp->missing_count, sp->missing_count == 1 ? "" : "s", sp->uneven_count, sp->uneven_count == 1 ? "" : "s");
     if (sp->uneven_count > 0 && r->fps == 0.0)
         fprintf(out, "  (video times written rounded, 0.033, 0.067, 0.100 s at 30 fps, look "
                      "uneven: --fps N puts each sample on its frame)\n");
@@ -834,8 +835,8 @@ static void print_settings(FILE *out, const analysis *a)
     const rs_motion_def *d = &a->def;
     rs_unit_system u = a->units;
     char dx[48], da[48];
-    fprintf(out, "  step dt %.4g ms (%d sampling periods", 1000.0 * a->series.step,
-            a->series.step_samples);
+    fprintf(out, "  step dt %.4g ms (%d sampling period%s", 1000.0 * a->series.step,
+            a->series.step_samples, a->series.step_samples == 1 ? "" : "s");
     if (fabs(a->series.step - d->step) > 0.01 * a->series.sampling.period)
         fprintf(out, "; %.4g ms asked", 1000.0 * d->step);
     fprintf(out, "), uncertainty per sample: position %s, angle %s\n",

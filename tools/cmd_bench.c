@@ -65,6 +65,19 @@ static double time_command(const char *const *args, FILE *err)
     return status == 0 ? elapsed : -1.0;
 }
 
+enum { BATCH_STEPS = 8 };
+
+/* time_command, saying on err which of the BATCH_STEPS it is and how long it took. */
+static double timed_step(const char *const *args, const char *what, int *step, FILE *err)
+{
+    fprintf(err, "rollsim bench --batch: %d of %d: %s ...", ++*step, BATCH_STEPS, what);
+    fflush(err);
+    double seconds = time_command(args, err);
+    if (seconds >= 0) fprintf(err, " %.2f s\n", seconds);
+    else fprintf(err, " failed\n");
+    return seconds;
+}
+
 /* The batch figures of the issue: sweep throughput on 2 threads against 1, and the wall time of
  * a 10,000-sample Monte Carlo of the scenario on all cores. */
 static int bench_batch(const char *scenario, FILE *out, FILE *err)
@@ -76,17 +89,21 @@ static int bench_batch(const char *scenario, FILE *out, FILE *err)
     const char *mc[] = {"montecarlo", scenario, "--samples", "10000", "--seed", "1", "--vary",
                         "launch.speed=normal(31mph,0.5mph)", "--vary",
                         "vehicle.contact.roof.friction=uniform(0.12,0.25)", "--quiet", NULL};
-    /* A warm-up first (clock frequency, caches), then three of each, alternated: the medians. */
-    if (time_command(two, err) < 0) return RS_EXIT_FAILURE;
+    /* A warm-up first (clock frequency, caches), then three of each, alternated: the medians.
+     * About a minute in all: each step says on standard error what it timed. */
+    int step = 0;
+    if (timed_step(two, "warm-up: sweep of 400 runs on 2 threads", &step, err) < 0)
+        return RS_EXIT_FAILURE;
     double t1s[3], t2s[3];
     for (int i = 0; i < 3; i++) {
-        t1s[i] = time_command(one, err);
-        t2s[i] = time_command(two, err);
+        t1s[i] = timed_step(one, "sweep of 400 runs on 1 thread", &step, err);
+        t2s[i] = timed_step(two, "sweep of 400 runs on 2 threads", &step, err);
         if (t1s[i] < 0 || t2s[i] < 0) return RS_EXIT_FAILURE;
     }
     qsort(t1s, 3, sizeof t1s[0], compare_doubles);
     qsort(t2s, 3, sizeof t2s[0], compare_doubles);
-    double t1 = t1s[1], t2 = t2s[1], tmc = time_command(mc, err);
+    double t1 = t1s[1], t2 = t2s[1];
+    double tmc = timed_step(mc, "Monte Carlo of 10000 samples on all cores", &step, err);
     if (tmc < 0) return RS_EXIT_FAILURE;
     fprintf(out, "sweep of 400 runs (median of 3): %.3f s on 1 thread (%.0f runs/s), %.3f s on 2 "
                  "(%.0f runs/s): %.2f times\n", t1, 400 / t1, t2, 400 / t2, t1 / t2);

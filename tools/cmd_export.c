@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 
 #include "sim/error.h"
@@ -43,7 +44,8 @@ void rs_help_export(FILE *out)
             "                      [--scenario FILE | --vehicle FILE] [--set KEY=VALUE ...]\n\n"
             "Turns what 'rollsim run SCENARIO --out DIR' wrote (DIR/trajectory.csv, and the\n"
             "scenario_file of DIR/summary.json for the vehicle) into an animation.\n\n"
-            "gltf: a glTF 2.0 binary, DIR/rollover.glb, that plays the rollover in Blender or any\n"
+            "gltf: a glTF 2.0 binary, DIR/rollover.glb (--out FILE.gltf: the same as JSON text, its\n"
+            "buffer embedded as base64), that plays the rollover in Blender or any\n"
             "glTF viewer. One mesh per vehicle part (boxes, wheels as 32-sided cylinders, convex\n"
             "hulls) with a material per kind of part, and one ground mesh. Nodes: a root holding\n"
             "the conversion from rollsim's Z-up world (x along the travel, y left, z up) to\n"
@@ -51,9 +53,9 @@ void rs_help_export(FILE *out)
             "it the ground and the vehicle node, whose translation (the CG) and rotation\n"
             "(quaternion) are animated, LINEAR, at the trajectory's sample times; the parts are\n"
             "the vehicle node's children at their fixed places in the vehicle frame. Metres.\n\n"
-            "csv-anim: DIR/animation.csv: a '#' comment line stating the units and rotation order,\n"
-            "then the header Time,X,Y,Z,Roll,Pitch,Yaw and one row per trajectory sample. Time in\n"
-            "s; X, Y, Z the CG in the world frame in m (ft with --units us); Roll, Pitch, Yaw in\n"
+            "csv-anim: DIR/animation.csv: the header Time_s,X_m,Y_m,Z_m,Roll_deg,Pitch_deg,Yaw_deg\n"
+            "(X_ft, Y_ft, Z_ft with --units us), which any CSV reader takes as it is, and one row\n"
+            "per trajectory sample. Time in s; X, Y, Z the CG in the world frame; Roll, Pitch, Yaw in\n"
             "deg: intrinsic z-y-x Euler angles (yaw about Z, then pitch about the new Y, then roll\n"
             "about the new X: R = Rz(Yaw) Ry(Pitch) Rx(Roll)), which is Blender's 'XYZ' Euler\n"
             "rotation mode; Roll and Yaw are unwrapped (continuous past +-180 deg). They are the\n"
@@ -636,6 +638,16 @@ static int build_gltf(rs_glb *glb, const trajectory *t, const scene *s, const ch
     return 0;
 }
 
+static bool ends_with(const char *text, const char *end)
+{
+    size_t n = strlen(text), m = strlen(end);
+    return n >= m && strcasecmp(text + n - m, end) == 0;
+}
+
+/* FILE.gltf: JSON with the buffer embedded; FILE.glb (or anything else check_out_name allows):
+ * the binary. */
+static bool gltf_is_json(const char *path) { return ends_with(path, ".gltf"); }
+
 static int write_gltf(const char *path, const trajectory *t, const scene *s, const char *title,
                       int *moved, char *err, size_t errlen)
 {
@@ -648,7 +660,9 @@ static int write_gltf(const char *path, const trajectory *t, const scene *s, con
         cJSON_AddStringToObject(extras, "vehicle_source", s->source);
         status = build_gltf(&glb, t, s, title, moved, err, errlen);
     }
-    if (status == 0) status = rs_glb_write(&glb, path, err, errlen);
+    if (status == 0)
+        status = gltf_is_json(path) ? rs_gltf_write(&glb, path, err, errlen)
+                                    : rs_glb_write(&glb, path, err, errlen);
     rs_glb_free(&glb);
     return status;
 }
@@ -668,12 +682,10 @@ static int write_csv_anim(const char *path, const trajectory *t, rs_unit_system 
     if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
     FILE *f = file.stream;
     bool feet = units == RS_UNITS_US;
-    fprintf(f, "# rollsim csv-anim: Time [s]; X, Y, Z [%s]: the CG in the world frame (x along the "
-               "travel, y left, z up); Roll, Pitch, Yaw [deg]: intrinsic z-y-x Euler angles (yaw "
-               "about Z, then pitch about the new Y, then roll about the new X; "
-               "R = Rz(Yaw) Ry(Pitch) Rx(Roll); Blender rotation mode 'XYZ'), Roll and Yaw "
-               "unwrapped\n", feet ? "ft" : "m");
-    fprintf(f, "Time,X,Y,Z,Roll,Pitch,Yaw\n");
+    /* One header row, the units in the names, so that any CSV reader (pandas.read_csv, a
+     * spreadsheet) takes it as it is; the rotation order is fixed and stated in the help. */
+    const char *length = feet ? "ft" : "m";
+    fprintf(f, "Time_s,X_%s,Y_%s,Z_%s,Roll_deg,Pitch_deg,Yaw_deg\n", length, length, length);
     double roll = 0.0, yaw = 0.0;
     for (int i = 0; i < t->count; i++) {
         double R[9];
@@ -714,6 +726,12 @@ static int check_usage(const rs_option_set *set, export_format *format, rs_unit_
         }
     }
     if (rs_read_unit_system(set, units, err) != 0) return -1;
+    const char *file = rs_option_is_set(set, "out") ? rs_option(set, "out")->text : NULL;
+    if (*format == FORMAT_GLTF && file && !ends_with(file, ".glb") && !ends_with(file, ".gltf")) {
+        fprintf(err, "rollsim export: --out %s: a glTF file is named FILE.glb (binary) or "
+                     "FILE.gltf (JSON, its buffer embedded as base64)\n", file);
+        return -1;
+    }
     if (*format == FORMAT_GLTF && rs_option_is_set(set, "units")) {
         fprintf(err, "rollsim export: --units is for csv-anim; glTF is always in metres\n");
         return -1;
@@ -761,11 +779,12 @@ static int export_gltf(const char *dir, const rs_option_set *set, const trajecto
             fprintf(err, "rollsim export: %s\n", message);
             status = RS_EXIT_FAILURE;
         } else if (out) {
-            fprintf(out, "wrote %s: glTF 2.0 binary, %d parts and the ground, animation of %d "
-                    "samples over %.3f s\n", file, s->vehicle.part_count, t->count, span);
+            fprintf(out, "wrote %s: glTF 2.0 %s, %d parts and the ground, animation of %d "
+                    "samples over %.3f s\n", file,
+                    gltf_is_json(file) ? "JSON (buffer embedded, base64)" : "binary", s->vehicle.part_count, t->count, span);
             if (moved > 0)
-                fprintf(out, "  %d repeated sample times moved up by one float step (glTF "
-                        "animation times increase strictly)\n", moved);
+                fprintf(out, "  %d repeated sample time%s moved up by one float step (glTF "
+                        "animation times increase strictly)\n", moved, moved == 1 ? "" : "s");
         }
     }
     free(s);
@@ -836,8 +855,9 @@ int rs_cmd_export(int argc, char **argv, FILE *out, FILE *err)
     if (format == FORMAT_CSV_ANIM) {
         if (write_csv_anim(file, &t, units, message, sizeof message) != 0) status = RS_EXIT_FAILURE;
         else
-            fprintf(out, "wrote %s: %d samples over %.3f s (Time,X,Y,Z,Roll,Pitch,Yaw; %s, deg, "
-                    "intrinsic z-y-x)\n", file, t.count, span, units == RS_UNITS_US ? "ft" : "m");
+            fprintf(out, "wrote %s: %d samples over %.3f s (Time_s, X, Y, Z in %s, Roll, Pitch, "
+                    "Yaw in deg: intrinsic z-y-x, Blender's 'XYZ')\n", file, t.count, span,
+                    units == RS_UNITS_US ? "ft" : "m");
     } else {
         status = export_gltf(dir, &set, &t, file, out, err);
         message[0] = '\0';

@@ -238,8 +238,8 @@ static int summarise(const mc_inputs *in, long n, const rs_batch_result *r, mc_s
 static void print_summary(FILE *out, const mc_inputs *in, const mc_summary *s,
                           rs_unit_system u)
 {
-    fprintf(out, "Monte Carlo: %ld samples (seed %lu), %ld ran, %ld failed\n\nquarter-turns\n",
-            s->samples, in->seed, s->ok, s->samples - s->ok);
+    fprintf(out, "Monte Carlo: %ld sample%s (seed %lu), %ld ran, %ld failed\n\nquarter-turns\n",
+            s->samples, s->samples == 1 ? "" : "s", in->seed, s->ok, s->samples - s->ok);
     double total = s->ok > 0 ? (double)s->ok : 1.0;
     for (int q = 0; q <= s->max_quarter_turns; q++)
         if (s->quarter_turn_counts[q])

@@ -223,6 +223,61 @@ int rs_glb_write(rs_glb *glb, const char *path, char *err, size_t errlen)
     return rs_atomic_commit(&file, err, errlen);
 }
 
+/* Bytes as base64 (RFC 4648) after prefix, NUL-terminated; NULL out of memory. */
+static char *base64_with_prefix(const char *prefix, const unsigned char *bytes, size_t size)
+{
+    static const char digits[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    size_t prefix_length = strlen(prefix);
+    char *text = malloc(prefix_length + 4 * ((size + 2) / 3) + 1);
+    if (!text) return NULL;
+    memcpy(text, prefix, prefix_length);
+    char *o = text + prefix_length;
+    for (size_t i = 0; i < size; i += 3) {
+        uint32_t word = (uint32_t)bytes[i] << 16;
+        if (i + 1 < size) word |= (uint32_t)bytes[i + 1] << 8;
+        if (i + 2 < size) word |= bytes[i + 2];
+        *o++ = digits[(word >> 18) & 63];
+        *o++ = digits[(word >> 12) & 63];
+        *o++ = i + 1 < size ? digits[(word >> 6) & 63] : '=';
+        *o++ = i + 2 < size ? digits[word & 63] : '=';
+    }
+    *o = '\0';
+    return text;
+}
+
+int rs_gltf_write(rs_glb *glb, const char *path, char *err, size_t errlen)
+{
+    cJSON *buffers = rs_glb_array(glb, "buffers");
+    if (glb->failed || !buffers) return rs_error(err, errlen, "%s: out of memory building the glTF", path);
+    if (glb->bin_size > 0) {
+        char *uri = base64_with_prefix("data:application/octet-stream;base64,", glb->bin,
+                                       glb->bin_size);
+        cJSON *buffer = cJSON_CreateObject();
+        if (!uri || !buffer) {
+            free(uri);
+            cJSON_Delete(buffer);
+            return rs_error(err, errlen, "%s: out of memory building the glTF", path);
+        }
+        cJSON_AddNumberToObject(buffer, "byteLength", (double)glb->bin_size);
+        cJSON_AddStringToObject(buffer, "uri", uri);
+        free(uri);
+        while (cJSON_GetArraySize(buffers) > 0) cJSON_DeleteItemFromArray(buffers, 0);
+        cJSON_AddItemToArray(buffers, buffer);
+    }
+    char *text = cJSON_Print(glb->json);
+    if (!text) return rs_error(err, errlen, "%s: out of memory building the glTF", path);
+    rs_atomic_file file;
+    if (rs_atomic_open(&file, path, err, errlen) != 0) {
+        free(text);
+        return -1;
+    }
+    fputs(text, file.stream);
+    fputc('\n', file.stream);
+    free(text);
+    return rs_atomic_commit(&file, err, errlen);
+}
+
 /* ---- meshes ------------------------------------------------------------------------------- */
 
 static void sub3(const double a[3], const double b[3], double out[3])

@@ -49,6 +49,9 @@ int rs_glb_add_indices(rs_glb *glb, const uint32_t *indices, int count);
 /* Writes the .glb: 12-byte header, JSON chunk padded with spaces, BIN chunk padded with zeros,
  * both to 4 bytes. 0, or -1 with err naming the file. */
 int rs_glb_write(rs_glb *glb, const char *path, char *err, size_t errlen);
+/* Writes the same document as a .gltf: JSON text, the buffer embedded in it as a base64 data
+ * URI ("data:application/octet-stream;base64,..."). 0, or -1 with err naming the file. */
+int rs_gltf_write(rs_glb *glb, const char *path, char *err, size_t errlen);
 
 /* A triangle mesh under construction: positions and normals per vertex, indices in threes,
  * counter-clockwise seen from outside (glTF's front face). */

@@ -26,8 +26,8 @@ static double cell(row_reader *rd, const char *base, rs_dimension dim, bool requ
     int c = rs_csv_unit_column(rd->t, base, dim, &scale);
     if (c < 0) {
         if (required) {
-            snprintf(rd->err, rd->errlen, "%s: line 1: no column '%s_UNIT' with a %s unit "
-                     "(e.g. %s)", rd->path, base, rs_dimension_name(dim), rs_dimension_units(dim));
+            snprintf(rd->err, rd->errlen, "%s: line 1: no column '%s_UNIT' with %s %s unit "
+                     "(e.g. %s)", rd->path, base, rs_dimension_article(dim), rs_dimension_name(dim), rs_dimension_units(dim));
             rd->failed = 1;
         }
         return NAN;

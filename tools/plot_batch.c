@@ -138,12 +138,24 @@ static int read_batch(const rs_plot_table *t, const rs_plot_settings *s,
 static const char *const default_outcomes[] = {"quarter_turns", "roll_distance", "duration",
                                                "peak_roll_rate", NULL};
 
-/* "launch.speed[mph]" -> "launch.speed [mph]"; a key swept in bare numbers, which rollsim reads
- * as SI, "vehicle.template.track [SI]". */
-static void varied_label(const char *header, char *out, size_t size)
+/* Keys whose values have no unit: friction, restitution, impulse ratios, fractions. */
+static bool dimensionless_key(const char *key)
+{
+    const char *leaf = strrchr(key, '.');
+    leaf = leaf ? leaf + 1 : key;
+    static const char *const words[] = {"friction", "restitution", "ratio", "fraction", "factor"};
+    for (size_t i = 0; i < sizeof words / sizeof words[0]; i++)
+        if (strstr(leaf, words[i])) return true;
+    return strcmp(leaf, "e") == 0 || strcmp(leaf, "mu") == 0;
+}
+
+/* "launch.speed[mph]" -> "launch.speed [mph]"; a dimensionless key as it is; another key swept
+ * in bare numbers, which rollsim reads as SI, "vehicle.template.track [SI]". */
+void rs_plot_varied_label(const char *header, char *out, size_t size)
 {
     const char *open = strchr(header, '[');
     if (open && open != header) snprintf(out, size, "%.*s %s", (int)(open - header), header, open);
+    else if (dimensionless_key(header)) snprintf(out, size, "%s", header);
     else snprintf(out, size, "%s [SI]", header);
 }
 
@@ -174,7 +186,8 @@ static void draw_outcomes(const void *data, const rs_plot_page *full)
     plschr(0.0, page->text);
     char first[512], second[256];
     snprintf(first, sizeof first, "Sweep: outcomes against %s", b->varied_label[0]);
-    snprintf(second, sizeof second, "%.200s: %d runs, %d failed", base_name(b->t->path), b->rows,
+    snprintf(second, sizeof second, "%.200s: %d run%s, %d failed", base_name(b->t->path), b->rows,
+             b->rows == 1 ? "" : "s",
              b->rows - b->ok_count);
     double heading = title_lines(first, second, page);
     int n = b->outcome_count, cols = n > 1 ? 2 : 1, rows = (n + cols - 1) / cols;
@@ -315,7 +328,8 @@ static void draw_heatmap(const void *data, const rs_plot_page *page)
     rs_plot_label(label, sizeof label, c->def->label, c->def->q, b->s->units);
     snprintf(first, sizeof first, "Sweep: %s over %s and %s", c->def->label,
              b->varied_label[0], b->varied_label[1]);
-    snprintf(second, sizeof second, "%.200s: %d runs, %d failed", base_name(b->t->path), b->rows,
+    snprintf(second, sizeof second, "%.200s: %d run%s, %d failed", base_name(b->t->path), b->rows,
+             b->rows == 1 ? "" : "s",
              b->rows - b->ok_count);
     double heading = title_lines(first, second, page);
     double *xs = malloc((size_t)b->rows * sizeof *xs), *ys = malloc((size_t)b->rows * sizeof *ys);
@@ -431,7 +445,7 @@ int rs_plot_sweep(const rs_plot_table *t, const rs_plot_settings *s, FILE *err)
     int status = read_batch(t, s, names, &b, err);
     b.varied = varied;
     for (int v = 0; status == 0 && v < varied; v++) {
-        varied_label(t->cells[0][v], b.varied_label[v], sizeof b.varied_label[v]);
+        rs_plot_varied_label(t->cells[0][v], b.varied_label[v], sizeof b.varied_label[v]);
         b.x[v] = malloc((size_t)b.rows * sizeof *b.x[v]);
         char message[4400];
         if (!b.x[v]) {
@@ -472,7 +486,8 @@ static void draw_histograms(const void *data, const rs_plot_page *full)
     smaller.text *= 0.8;
     plschr(0.0, page->text);
     char first[256], second[512];
-    snprintf(first, sizeof first, "Monte Carlo: the outcomes of %d samples", b->rows);
+    snprintf(first, sizeof first, "Monte Carlo: the outcomes of %d sample%s", b->rows,
+             b->rows == 1 ? "" : "s");
     snprintf(second, sizeof second, "%.200s: %d ran, %d failed", base_name(b->t->path), b->ok_count,
              b->rows - b->ok_count);
     double heading = title_lines(first, second, page);
@@ -548,8 +563,8 @@ static void draw_quarter_turns(const void *data, const rs_plot_page *page)
     const outcome_column *c = &b->outcomes[0];
     char first[256], second[512];
     snprintf(first, sizeof first, "Monte Carlo: probability of each quarter-turn count");
-    snprintf(second, sizeof second, "%.200s: %d samples, %d ran, %d failed", base_name(b->t->path),
-             b->rows, b->ok_count, b->rows - b->ok_count);
+    snprintf(second, sizeof second, "%.200s: %d sample%s, %d ran, %d failed", base_name(b->t->path),
+             b->rows, b->rows == 1 ? "" : "s", b->ok_count, b->rows - b->ok_count);
     double heading = title_lines(first, second, page);
     int max = 0;
     for (int r = 0; r < b->rows; r++)

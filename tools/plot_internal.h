@@ -47,6 +47,10 @@ typedef enum rs_plot_quantity {
 double rs_plot_value(double si, rs_plot_quantity q, rs_unit_system units);
 /* "m", "mph", "deg/s", ... (PLplot text); "" for RS_PQ_NONE and RS_PQ_COUNT. */
 const char *rs_plot_unit(rs_plot_quantity q, rs_unit_system units);
+/* A sweep CSV's varied column as an axis label: "launch.speed[mph]" -> "launch.speed [mph]";
+ * a dimensionless key (friction, restitution, ratios, fractions) bare; any other key swept in
+ * bare numbers "KEY [SI]". */
+void rs_plot_varied_label(const char *header, char *out, size_t size);
 /* "name [unit]", or "name" without a unit. */
 void rs_plot_label(char *out, size_t size, const char *name, rs_plot_quantity q,
                    rs_unit_system units);

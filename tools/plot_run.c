@@ -195,10 +195,10 @@ static void draw_histories(const void *data, const rs_plot_page *page)
          {RS_COL_BLUE}, false, 0.0},
         {"roll rate", RS_PQ_RATE, {v->roll_rate}, {"roll rate (about the vehicle's x axis)"},
          {RS_COL_BLUE}, false, 0.0},
-        {"kinetic energy", RS_PQ_ENERGY, {v->energy, v->translational, v->rotational},
-         {"total", "translational ½ m v²", "rotational ½ ω·Iω (about the vehicle axes)"},
+        {"energy", RS_PQ_ENERGY, {v->energy, v->translational, v->rotational},
+         {"kinetic energy, total", "translational ½ m v²", "rotational ½ ω·Iω (about the vehicle axes)"},
          {RS_COL_INK, RS_COL_BLUE, RS_COL_ORANGE}, true, NAN},
-        {"force / weight F#dz#u/W", RS_PQ_NONE, {v->force},
+        {"F#dz#u/W", RS_PQ_NONE, {v->force},
          {"vertical ground force F#dz#u/W = 1 + (dv#dz#u/dt)/g, dv#dz#u/dt: central differences"},
          {RS_COL_BLUE}, false, 1.0},
     };

@@ -189,6 +189,43 @@ int rs_summary_overrides(const cJSON *summary, const char **items, int max)
     return count;
 }
 
+/* Each quarter-turn's loss of horizontal speed over its time, labelled, and the last partial
+ * one to rest; what a 0 or a negative one means. */
+static void print_segment_decelerations(FILE *out, const rs_outcome *o)
+{
+    const double g = RS_STANDARD_GRAVITY;
+    bool held = false, gained = false;
+    fprintf(out, "  deceleration per quarter-turn (horizontal speed lost over it):");
+    for (int i = 0; i < o->segment_count; i++) {
+        double value = o->segment_deceleration[i] / g;
+        if (fabs(value) < 0.005) value = 0.0;   /* no "-0.00" */
+        if (i < o->quarter_turns)
+            fprintf(out, "%s qt %d: %.2f g", i ? "," : "", i + 1, value);
+        else
+            fprintf(out, "%s to %s: %.2f g", i ? "," : "", o->end == RS_END_REST ? "rest" : "the stop",
+                    value);
+        held = held || fabs(value) < 0.005;
+        gained = gained || value <= -0.005;
+    }
+    fprintf(out, "%s\n", o->segment_count ? "" : " none (no quarter-turn after the trip)");
+    if (held)
+        fprintf(out, "    0.00 g: the horizontal speed held through that quarter-turn, the vehicle "
+                     "airborne (no ground friction)\n");
+    if (gained)
+        fprintf(out, "    below 0: the horizontal speed grew, roll turned into travel at a "
+                     "touchdown (or the ground sloped down)\n");
+}
+
+/* "lost 889 J", "gained 5 J", "0 J": one share of the integration drift. */
+static const char *drift_part(char *buf, size_t size, double gained, rs_unit_system u)
+{
+    char quantity[32];
+    rs_format_quantity(quantity, sizeof quantity, fabs(gained), RS_DIM_ENERGY, u, 0);
+    if (rs_to_output(fabs(gained), RS_DIM_ENERGY, u) < 0.5) snprintf(buf, size, "%s", quantity);
+    else snprintf(buf, size, "%s %s", gained > 0.0 ? "gained" : "lost", quantity);
+    return buf;
+}
+
 void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, const char *title,
                          rs_unit_system u)
 {
@@ -257,21 +294,23 @@ void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, co
                 o->average_deceleration / g, o->average_deceleration_distance / g);
     else
         fprintf(out, "  average deceleration: none (the vehicle did not come to rest)\n");
-    fprintf(out, "  deceleration per quarter-turn [g]:");
-    for (int i = 0; i < o->segment_count; i++) fprintf(out, " %.2f", o->segment_deceleration[i] / g);
-    fprintf(out, "\n  peak roll rate %.0f deg/s at %.3f s; %d impacts\n", o->peak_roll_rate * DEG,
-            o->peak_roll_rate_time, run->impact_count);
+    print_segment_decelerations(out, o);
+    fprintf(out, "  peak roll rate %.0f deg/s at %.3f s; %d impact%s\n", o->peak_roll_rate * DEG,
+            o->peak_roll_rate_time, run->impact_count, run->impact_count == 1 ? "" : "s");
     char a[48], b[48], c[48], d[48];
     fprintf(out, "  energy: initial %s = final %s + impacts %s + sustained contact %s",
             rs_format_quantity(a, sizeof a, o->energy_initial, RS_DIM_ENERGY, u, 0),
             rs_format_quantity(b, sizeof b, o->energy_final, RS_DIM_ENERGY, u, 0),
             rs_format_quantity(c, sizeof c, o->energy_impacts, RS_DIM_ENERGY, u, 0),
             rs_format_quantity(d, sizeof d, o->energy_contact, RS_DIM_ENERGY, u, 0));
-    fprintf(out, " - integration drift %s (flight %s, contact steps %s)\n",
-            rs_format_quantity(a, sizeof a, o->energy_flight_drift + o->energy_contact_drift,
-                               RS_DIM_ENERGY, u, 0),
-            rs_format_quantity(b, sizeof b, o->energy_flight_drift, RS_DIM_ENERGY, u, 0),
-            rs_format_quantity(c, sizeof c, o->energy_contact_drift, RS_DIM_ENERGY, u, 0));
+    /* The drift is what the integration gained: initial = final + losses - drift, so a loss
+     * adds to the right-hand side and a gain takes from it. */
+    double drift = o->energy_flight_drift + o->energy_contact_drift;
+    fprintf(out, " %s integration %s %s (flight %s, contact steps %s)\n", drift > 0.0 ? "-" : "+",
+            drift > 0.0 ? "gain" : "loss",
+            rs_format_quantity(a, sizeof a, fabs(drift), RS_DIM_ENERGY, u, 0),
+            drift_part(b, sizeof b, o->energy_flight_drift, u),
+            drift_part(c, sizeof c, o->energy_contact_drift, u));
     /* More than the contact spring's static deflection (5 mm): say so rather than hide it. */
     if (o->rest_penetration > 0.02)
         fprintf(out, "  note: at the end %s is %.2f %s into the ground, the crush of an impact "
