@@ -57,6 +57,13 @@ void rs_help_compare(FILE *out)
     rs_option_value values[COMPARE_OPTION_COUNT];
     rs_option_set set = {"compare", compare_options, COMPARE_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);
+    static const char *const examples[] = {
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --set launch.speed=30mph --out out30",
+        "rollsim run configs/scenarios/j2114-ford-suv.yaml --set launch.speed=32mph --out out32",
+        "rollsim compare out30 out32 --units us --csv diff.csv --plot diff",
+        "rollsim compare out30 out32/trajectory.csv       # a run and a trajectory CSV",
+        NULL};
+    rs_print_examples(out, examples);
 }
 
 /* ---- one side --------------------------------------------------------------------------- */
@@ -390,7 +397,8 @@ static double shown(double si, rs_plot_quantity q, rs_unit_system u)
 static void bracketed_unit(char *out, size_t size, rs_plot_quantity q, rs_unit_system u)
 {
     const char *unit = q == RS_PQ_GS ? "g" : rs_plot_unit(q, u);
-    snprintf(out, size, unit[0] ? "[%s]" : "", unit);
+    if (unit[0]) snprintf(out, size, "[%s]", unit);
+    else if (size > 0) out[0] = '\0';
 }
 
 static void print_outcomes(FILE *out, const compared_side *a, const compared_side *b,

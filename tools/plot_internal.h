@@ -47,6 +47,10 @@ typedef enum rs_plot_quantity {
 double rs_plot_value(double si, rs_plot_quantity q, rs_unit_system units);
 /* "m", "mph", "deg/s", ... (PLplot text); "" for RS_PQ_NONE and RS_PQ_COUNT. */
 const char *rs_plot_unit(rs_plot_quantity q, rs_unit_system units);
+/* A sweep CSV's varied column as an axis label: "launch.speed[mph]" -> "launch.speed [mph]";
+ * a dimensionless key (friction, restitution, ratios, fractions) bare; any other key swept in
+ * bare numbers "KEY [SI]". */
+void rs_plot_varied_label(const char *header, char *out, size_t size);
 /* "name [unit]", or "name" without a unit. */
 void rs_plot_label(char *out, size_t size, const char *name, rs_plot_quantity q,
                    rs_unit_system units);
@@ -100,6 +104,7 @@ typedef struct rs_plot_impact {
 typedef struct rs_plot_run {
     char dir[4096];
     char scenario_name[RS_SCENARIO_NAME_MAX];
+    char title[1024];          /* the run's (rs_summary_title): its name and --set overrides */
     char vehicle_name[64];
     char scenario_file[4096];  /* from summary.json; "" when absent */
     char *overrides[RS_PLOT_MAX_OVERRIDES];   /* the run's --set, from summary.json */
