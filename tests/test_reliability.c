@@ -117,6 +117,19 @@ static void test_montecarlo_samples_outside_the_domain_fail_as_runs(void **state
                        "samples failed");
 }
 
+/* A batch whose every sample failed prints no table of nan. */
+static void test_montecarlo_of_failed_samples_prints_no_nan(void **state)
+{
+    (void)state;
+    cli_run r = run_cli((const char *const[]){"montecarlo", DEFAULT_SCENARIO, "--samples", "2",
+                                              "--seed", "1", "--quiet", "--vary",
+                                              "launch.speed=normal(1e300mph,1e300mph)", NULL});
+    assert_int_equal(r.status, 1);
+    assert_contains(r.out, "0 ran, 2 failed");
+    assert_null(strstr(r.out, "nan"));
+    free_run(&r);
+}
+
 static void test_sweep_values_outside_the_domain_fail_as_runs(void **state)
 {
     assert_clear_error(*state, (const char *const[]){"sweep", DEFAULT_SCENARIO, "--quiet",
@@ -494,6 +507,7 @@ int main(void)
                                         remove_temp_dir),
         cmocka_unit_test_setup_teardown(test_montecarlo_samples_outside_the_domain_fail_as_runs,
                                         make_temp_dir, remove_temp_dir),
+        cmocka_unit_test(test_montecarlo_of_failed_samples_prints_no_nan),
         cmocka_unit_test_setup_teardown(test_sweep_values_outside_the_domain_fail_as_runs,
                                         make_temp_dir, remove_temp_dir),
         cmocka_unit_test(test_batches_beyond_their_memory_are_refused_before_running),

@@ -205,8 +205,13 @@ static int summarise(const mc_inputs *in, long n, const rs_batch_result *r, mc_s
 
 static void print_summary(FILE *out, const mc_inputs *in, const mc_summary *s)
 {
-    fprintf(out, "Monte Carlo: %ld samples (seed %lu), %ld ran, %ld failed\n\nquarter-turns\n",
-            s->samples, in->seed, s->ok, s->samples - s->ok);
+    fprintf(out, "Monte Carlo: %ld samples (seed %lu), %ld ran, %ld failed\n", s->samples,
+            in->seed, s->ok, s->samples - s->ok);
+    if (s->ok == 0) {   /* no outcome to take quantiles of: no table of nan */
+        fprintf(out, "no sample ran, so there is nothing to summarise (the CSV rows say why)\n");
+        return;
+    }
+    fprintf(out, "\nquarter-turns\n");
     double total = s->ok > 0 ? (double)s->ok : 1.0;
     for (int q = 0; q <= s->max_quarter_turns; q++)
         if (s->quarter_turn_counts[q])
