@@ -63,7 +63,7 @@ typedef struct rs_sim_settings {
     rs_pose_rule pose_rule;          /* the pose whose geometry the impact model uses */
     double pose_fraction;            /* with RS_POSE_DELAYED: fraction of dt after first touch */
     rs_point_rule point_rule;        /* the contact point in that pose */
-    rs_impulse_application impulse;  /* how an impact's impulse is applied (sim/rollover.c) */
+    rs_impulse_application impulse;  /* how an impact's impulse is applied (impact_sequence.c) */
     double impact_speed_ratio;       /* a touchdown is an impact if (1+e)|v_zc| >= this * g dt */
     double impact_roll_span;         /* rad: an impact lasts at most the time to roll this far at
                                       * its mean roll rate (0: the part's duration always) */

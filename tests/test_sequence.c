@@ -171,7 +171,7 @@ static rs_scenario *default_scenario(const char *const *sets, int n)
  * dt after the touchdown the body has changed velocity by exactly the model's dVy, dVz (and dw
  * about the roll axis, to the gyroscopic coupling of the 3-D body). The log's net change is that
  * change. When other parts joined the impact (sustained contact during it), they did so through
- * frictionless normal reactions (sim/rollover.c, contact_step): on level ground those push
+ * frictionless normal reactions (sim/contact.c, contact_step): on level ground those push
  * straight up, so the net dVy is still the model's and the net dVz is no less than the model's. */
 static void check_net_changes(const rs_run *run, int *disturbed)
 {

@@ -1,4 +1,4 @@
-/* What the peers share: the engine table, and the outcome measured as sim/rollover.c measures
+/* What the peers share: the engine table, and the outcome measured as sim/outcome.c measures
  * rollsim's (the roll, the trip, rest, quarter-turns, rest orientation), so that the two outcomes
  * side by side differ by the physics only. */
 #include "tools/peers/peer.h"
@@ -38,7 +38,7 @@ rs_peer_settings rs_peer_default_settings(const rs_scenario *scenario)
     return (rs_peer_settings){.step = 1e-3, .max_time = scenario->settings.max_time};
 }
 
-/* ---- the outcome, as sim/rollover.c keeps it ------------------------------------------------ */
+/* ---- the outcome, as sim/outcome.c keeps it ------------------------------------------------- */
 
 static double wrap_angle(double a)
 {
@@ -53,7 +53,7 @@ static double horizontal_speed(const rs_body_state *s)
 }
 
 /* The roll rate: the angular velocity about l, the vehicle's x axis in the ground plane
- * (sim/rollover.c's roll_plane); 0 with the nose straight up or down. */
+ * (sim/rollover.c's seq_roll_plane); 0 with the nose straight up or down. */
 static double roll_rate(const rs_body_state *s)
 {
     double R[9];
@@ -63,7 +63,7 @@ static double roll_rate(const rs_body_state *s)
     return rs_dot(s->angular_velocity, l);
 }
 
-/* As sim/rollover.c's rest_orientation. */
+/* As sim/outcome.c's rest_orientation. */
 static rs_rest_orientation rest_orientation(const rs_body_state *s, double roll)
 {
     double R[9];

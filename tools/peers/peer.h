@@ -5,7 +5,7 @@
  * A peer takes the scenario's vehicle (mass, inertia, parts), its ground planes and surfaces, and
  * rollsim's release state (rs_release_state), and lets the engine's own contact model carry the
  * rollover from there: one rigid body, the parts as the engine's geoms, the ground as a plane,
- * gravity on, a fixed step. The outcome is measured as rollsim measures its own (sim/rollover.c):
+ * gravity on, a fixed step. The outcome is measured as rollsim measures its own (sim/outcome.c):
  * the accumulated roll about the vehicle's horizontal x axis, quarter-turns, the trip (here the
  * first step with a ground contact), the roll distance from trip to rest, rest when speed and
  * rate stay under settings.rest_speed and rest_rate for rest_hold.
@@ -79,7 +79,7 @@ extern const rs_peer_engine rs_peer_mujoco;
 
 /* ---- for the engines: what the peers share ------------------------------------------------ */
 
-/* The outcome's bookkeeping, step by step, as sim/rollover.c keeps its own. */
+/* The outcome's bookkeeping, step by step, as sim/outcome.c keeps its own. */
 typedef struct rs_peer_tracker {
     const rs_sim_settings *settings;
     rs_peer_outcome *outcome;

@@ -1,0 +1,316 @@
+/* Sustained contact: ODE steps the body with gravity and contact joints (Coulomb friction) for
+ * the points of the parts that touch, so a vehicle settles instead of hopping on the gravity
+ * impulse of the impact model. A part newly touching hard is an impact (sim/impact_sequence.c);
+ * the vehicle is at rest when it has stayed slow for settings.rest_hold. */
+#include "sim/rollover_internal.h"
+
+#include <ode/ode.h>
+#include <string.h>
+
+#include "sim/vec3.h"
+
+#define MAX_POINTS_PER_PART 3
+
+typedef struct contact_point {
+    double position[3], normal[3], depth;
+    double friction, rolling[3];   /* rolling: a wheel's rolling direction, or zero */
+    int part, piece;
+} contact_point;
+
+/* A wheel's lowest point on each rim against a plane, analytically (sampled rims miss it). */
+static int wheel_points(const rs_part *part, const rs_part_pose *pose, const double n[3],
+                        double out[2][3])
+{
+    double axis[3], centre[3], down[3];
+    const double y_axis[3] = {0, 1, 0};
+    rs_rotate(pose->rotation, y_axis, axis);
+    rs_rotate(pose->rotation, part->center, centre);
+    rs_scale_add(pose->position, 1.0, centre, centre);
+    rs_scale_add(n, -rs_dot(n, axis), axis, down);
+    if (rs_normalize(down) != 0) return 0;   /* lying flat: the rim points will do */
+    for (int side = 0; side < 2; side++) {
+        double rim[3];
+        rs_scale_add(centre, side ? part->half_width : -part->half_width, axis, rim);
+        rs_scale_add(rim, -part->radius, down, out[side]);
+    }
+    return 2;
+}
+
+static int part_contact_points(const run_context *c, int part, const rs_part_pose *pose,
+                               contact_point *out, int max)
+{
+    const rs_part *p = &c->sc->vehicle.parts[part];
+    const rs_ground *ground = &c->sc->ground;
+    int count = 0;
+    for (int k = 0; k < ground->piece_count && count < max; k++) {
+        const rs_ground_piece *piece = &ground->pieces[k];
+        double points[MAX_OUTLINE][3], depths[MAX_OUTLINE];
+        int n = 0;
+        /* On a box or hull, the face the part touches, as a plane: a wheel on a flat face gets
+         * the points it would get on a plane there, and every point that face's normal. */
+        rs_ground_piece face;
+        if (piece->shape != RS_GROUND_PLANE) {
+            rs_ground_contact gc;
+            if (!rs_ground_piece_contact(ground, k, p, pose, &gc)) continue;
+            rs_ground_face_plane(ground, k, gc.normal, &face);
+            piece = &face;
+        }
+        if (piece->shape == RS_GROUND_PLANE && p->shape == RS_SHAPE_CYLINDER) {
+            double rims[2][3];
+            n = wheel_points(p, pose, piece->normal, rims);
+            int kept = 0;
+            for (int i = 0; i < n; i++) {
+                double d = piece->offset - rs_dot(piece->normal, rims[i]);
+                if (d <= 0.0) continue;
+                memcpy(points[kept], rims[i], sizeof rims[i]);
+                depths[kept++] = d;
+            }
+            if (kept == 2) {   /* a tread flat on the ground: one point at its middle */
+                for (int j = 0; j < 3; j++) points[0][j] = 0.5 * (points[0][j] + points[1][j]);
+                depths[0] = 0.5 * (depths[0] + depths[1]);
+                kept = 1;
+            }
+            n = kept;
+        }
+        if (n == 0) n = rs_ground_part_patch(ground, k, p, pose, points, depths, MAX_OUTLINE);
+        for (int i = 0; i < n && count < max; i++) {
+            contact_point *cp = &out[count++];
+            memcpy(cp->position, points[i], sizeof cp->position);
+            memcpy(cp->normal, piece->normal, sizeof cp->normal);   /* this piece's (face's) */
+            cp->depth = depths[i];
+            cp->part = part;
+            cp->piece = k;
+            const rs_surface *s = rs_ground_surface_at(ground, k, cp->position);
+            cp->friction = p->contact.sliding_friction * s->friction_scale;
+            memset(cp->rolling, 0, sizeof cp->rolling);
+            if (p->kind == RS_PART_WHEEL && c->set->free_rolling_wheels) {
+                const double y_axis[3] = {0, 1, 0};
+                double axle[3];
+                rs_rotate(pose->rotation, y_axis, axle);
+                rs_cross(axle, cp->normal, cp->rolling);
+                if (rs_normalize(cp->rolling) != 0) memset(cp->rolling, 0, sizeof cp->rolling);
+            }
+        }
+    }
+    return count;
+}
+
+/* At most `keep` points of a patch: the deepest, then those farthest from the ones kept, so a
+ * face lying on the ground keeps its corners and the LCP gets no redundant rows. */
+static int keep_deepest(contact_point *points, int n, int keep)
+{
+    if (n <= keep) return n;
+    int deepest = 0;
+    for (int i = 1; i < n; i++)
+        if (points[i].depth > points[deepest].depth) deepest = i;
+    contact_point chosen[MAX_POINTS_PER_PART];
+    bool taken[MAX_CONTACTS] = {false};
+    chosen[0] = points[deepest];
+    taken[deepest] = true;
+    for (int k = 1; k < keep; k++) {
+        int best = -1;
+        double best_distance = -1.0;
+        for (int i = 0; i < n; i++) {
+            if (taken[i]) continue;
+            double nearest = INFINITY;
+            for (int j = 0; j < k; j++) {
+                double d[3];
+                rs_sub(points[i].position, chosen[j].position, d);
+                nearest = fmin(nearest, rs_dot(d, d));
+            }
+            if (nearest > best_distance) {
+                best_distance = nearest;
+                best = i;
+            }
+        }
+        taken[best] = true;
+        chosen[k] = points[best];
+    }
+    for (int k = 0; k < keep; k++) points[k] = chosen[k];
+    return keep;
+}
+
+/* A contact sliding faster than this gets its friction along the slip only (one LCP row, not
+ * two): the same Coulomb force, a smaller problem. Slower, both directions hold it. */
+#define SLIDING_SPEED 0.1
+
+static void add_contact_joint(run_context *c, const rs_body_state *s, const contact_point *cp)
+{
+    dContact contact;
+    memset(&contact, 0, sizeof contact);
+    contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+    contact.surface.mu = cp->friction;
+    /* ODE's spring-damper form: ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd). */
+    double h = c->set->contact_step, kp = c->set->contact_stiffness, kd = c->set->contact_damping;
+    contact.surface.soft_erp = h * kp / (h * kp + kd);
+    contact.surface.soft_cfm = 1.0 / (h * kp + kd);
+    if (rs_norm(cp->rolling) > 0.0) {
+        contact.surface.mode |= dContactMu2 | dContactFDir1;
+        contact.surface.mu = c->set->rolling_resistance;
+        contact.surface.mu2 = cp->friction;
+        for (int i = 0; i < 3; i++) contact.fdir1[i] = cp->rolling[i];
+    } else if (cp->friction > 0.0) {
+        double arm[3], spin[3], slip[3];
+        rs_sub(cp->position, s->position, arm);
+        rs_cross(s->angular_velocity, arm, spin);
+        rs_scale_add(s->velocity, 1.0, spin, slip);
+        rs_scale_add(slip, -rs_dot(slip, cp->normal), cp->normal, slip);
+        if (rs_norm(slip) > SLIDING_SPEED && rs_normalize(slip) == 0) {
+            contact.surface.mode |= dContactMu2 | dContactFDir1;
+            contact.surface.mu2 = 0.0;
+            for (int i = 0; i < 3; i++) contact.fdir1[i] = slip[i];
+        }
+    }
+    for (int i = 0; i < 3; i++) {
+        contact.geom.pos[i] = cp->position[i];
+        contact.geom.normal[i] = cp->normal[i];
+    }
+    contact.geom.depth = cp->depth;
+    dJointID joint = dJointCreateContact(c->world, c->contacts, &contact);
+    dJointAttach(joint, c->body, 0);
+    if (c->feedback_count < MAX_CONTACTS)
+        dJointSetFeedback(joint, &c->feedback[c->feedback_count++]);
+}
+
+/* The work the contact joints' forces did on the body over a step of h, from their feedback:
+ * F . (v0 + v1) / 2 h + T . (w0 + w1) / 2 h with the velocities before and after ODE's step
+ * (the force and torque constant over it). */
+static double contact_work(const run_context *c, const rs_body_state *before,
+                           const rs_body_state *after, double h)
+{
+    double work = 0.0;
+    for (int i = 0; i < c->feedback_count; i++) {
+        const dJointFeedback *f = &c->feedback[i];
+        for (int k = 0; k < 3; k++)
+            work += 0.5 * h * (f->f1[k] * (before->velocity[k] + after->velocity[k]) +
+                               f->t1[k] * (before->angular_velocity[k] +
+                                           after->angular_velocity[k]));
+    }
+    return work;
+}
+
+/* A part newly touching in sustained contact may hit hard (a roof coming down while the car
+ * slides): such touchdowns are impacts too. */
+static void impacts_in_contact(run_context *c, rs_body_state *s)
+{
+    rs_part_pose pose;
+    seq_pose_of(s, &pose);
+    const double *clearance = seq_clearances(c, s);
+    const rs_vehicle *v = &c->sc->vehicle;
+    const rs_ground *ground = &c->sc->ground;
+    for (int i = 0; i < v->part_count; i++) {
+        if (!seq_part_active(c, i, clearance[i]) || clearance[i] > 0.0) continue;
+        /* A piece the part was not touching: a tire sliding on the road meeting a curb face
+         * is an impact there, not more of its sustained contact with the road. */
+        for (int k = 0; k < ground->piece_count; k++) {
+            rs_ground_contact touch;
+            if (c->touching[i] & (1u << k)) continue;
+            if (!rs_ground_piece_contact(ground, k, &v->parts[i], &pose, &touch)) continue;
+            seq_try_impact(c, i, s, &touch);   /* changes velocities only: the pose stands */
+        }
+    }
+}
+
+/* One step of sustained contact from s; returns the work its contact forces did. */
+static double contact_step(run_context *c, rs_body_state *s, double h, double work[MAX_PULSES])
+{
+    seq_set_state(c, s);
+    c->feedback_count = 0;
+    rs_part_pose pose;
+    seq_pose_of(s, &pose);
+    const double *clearance = seq_clearances(c, s);
+    seq_absorb_joining_parts(c, clearance);
+    contact_point points[MAX_CONTACTS];
+    const rs_vehicle *v = &c->sc->vehicle;
+    int count = 0;
+    for (int i = 0; i < v->part_count; i++) {
+        c->touching[i] = 0u;
+        if (!seq_part_active(c, i, clearance[i]) || clearance[i] > 0.0) continue;
+        int n = part_contact_points(c, i, &pose, points + count, MAX_CONTACTS - count);
+        for (int j = 0; j < n; j++) c->touching[i] |= 1u << points[count + j].piece;
+        n = keep_deepest(points + count, n, MAX_POINTS_PER_PART);
+        count += n;
+    }
+    /* Parts joining an impact in progress (not absorbed into its region) get the ground's normal
+     * reaction, so they do not sink. With settings.joining: contact they get their Coulomb
+     * friction too, as any ground contact does (a normal reaction without friction lifts the
+     * vehicle without slowing it); by default none: the impact's impulse ratio is then the
+     * contact's only friction. */
+    bool frictionless = seq_over_duration(c->set) && c->pulse_count > 0 &&
+                        c->set->joining == RS_JOINING_FRICTIONLESS;
+    for (int i = 0; i < count; i++) {
+        if (frictionless) {
+            points[i].friction = 0.0;
+            memset(points[i].rolling, 0, sizeof points[i].rolling);
+        }
+        add_contact_joint(c, s, &points[i]);
+    }
+    if (count > 0 && c->pulse_count > 0) c->run->impacts[c->pulses[0].impact].undisturbed = false;
+    dWorldStep(c->world, h);   /* the direct LCP: deterministic (QuickStep reorders at random) */
+    dJointGroupEmpty(c->contacts);
+    rs_body_state before = *s;
+    double t = s->time;
+    seq_get_state(c, t + h, s);
+    double forces = contact_work(c, &before, s, h);
+    seq_apply_pulses(c, t, h, s, work);
+    seq_set_state(c, s);
+    return forces;
+}
+
+/* The contact step, shortened to end where an impact in progress does, so that the record's
+ * velocity after it is the state at its end (not a step's worth of sustained contact later). */
+static double contact_step_size(const run_context *c, double t)
+{
+    double h = c->set->contact_step;
+    for (int i = 0; i < c->pulse_count; i++) {
+        double left = c->pulses[i].end - t;
+        if (left > 1e-9 && left < h) h = left;
+    }
+    return h;
+}
+
+/* One step of sustained contact; true at rest. */
+bool seq_advance_in_contact(run_context *c, rs_body_state *s, double *rest_timer)
+{
+    rs_outcome *o = &c->run->outcome;
+    rs_body_state previous = *s;
+    double roll = c->roll;
+    double work[MAX_PULSES] = {0};
+    int impact_count = c->run->impact_count;
+    seq_mark_trip(c, s, false);
+    if (seq_bottom_out(c, s)) seq_accept_pulses(c, work, s);
+    double energy = seq_mechanical_energy(c, s);   /* after an arrest, booked to its impact */
+    impacts_in_contact(c, s);
+    if (c->run->impact_count > impact_count) seq_mark_trip(c, &previous, true);
+    /* The trajectory's impact instant is the state just before it, as in flight. */
+    if (c->run->impact_count > impact_count && c->run->record_trajectory)
+        seq_add_sample(c, &previous, roll, true);
+    double h = contact_step_size(c, s->time);
+    double forces = contact_step(c, s, h, work);
+    double at_once = 0.0, pulses = seq_total_work(c, work);   /* what impacts did in the step */
+    for (int i = impact_count; i < c->run->impact_count; i++)
+        at_once += c->run->impacts[i].energy_dissipated;
+    seq_accept_pulses(c, work, s);
+    /* The contact forces' own work is what sustained contact took; what the step changed
+     * beyond it, and beyond the impacts' share, is the integration's error. */
+    o->energy_contact -= forces;
+    o->energy_contact_drift += seq_mechanical_energy(c, s) - energy + at_once - pulses - forces;
+    o->steps++;
+    seq_note_overlap(c, s);
+    seq_track_roll(c, s);
+    seq_record_between(c, &previous, s, roll, c->roll, false);
+    if (seq_min_clearance(c, s) > c->set->contact_margin) {
+        seq_set_mode(c, MODE_FLIGHT);
+        memset(c->touching, 0, sizeof c->touching);
+    }
+    bool slow = rs_norm(s->velocity) < c->set->rest_speed &&
+                rs_norm(s->angular_velocity) < c->set->rest_rate;
+    if (slow && *rest_timer == 0.0) {
+        c->settled = *s;
+        c->settled_roll = c->roll;
+        c->settled_outcome = *o;
+        c->settled_samples = c->run->sample_count;
+    }
+    *rest_timer = slow ? *rest_timer + h : 0.0;
+    return *rest_timer >= c->set->rest_hold;
+}

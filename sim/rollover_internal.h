@@ -1,0 +1,147 @@
+/* What the files of the rollover sequence share: the run's context, the impulse of an impact in
+ * progress, and the functions one phase calls in another. Not public API (sim/rollover.h is);
+ * only sim/rollover.c, flight.c, touchdown.c, impact_geometry.c, impact_sequence.c, contact.c
+ * and outcome.c include it. Its names carry seq_ (the sequence), not rs_, which marks the
+ * public API.
+ *
+ * The phases, each in its file (the sequence itself: the top of sim/rollover.c):
+ * - sim/rollover.c: rs_simulate, the start, the run loop, the state, pose and energy, the ODE
+ *   world;
+ * - sim/flight.c: the flight step and its size;
+ * - sim/touchdown.c: clearances, overlaps and the bisection of a touchdown in time;
+ * - sim/impact_geometry.c: the representative pose and contact geometry of an impact;
+ * - sim/impact_sequence.c: the impact model of a touchdown and its impulse over its duration,
+ *   bottoming, arrest and joining;
+ * - sim/contact.c: sustained contact (ODE's contact joints);
+ * - sim/outcome.c: the roll, the trip, quarter-turn segments, the trajectory and the outcome. */
+#ifndef ROLLSIM_SIM_ROLLOVER_INTERNAL_H
+#define ROLLSIM_SIM_ROLLOVER_INTERNAL_H
+
+#include <ode/ode.h>   /* the run's ODE world lives in run_context */
+#include <stdbool.h>
+
+#include "sim/rollover.h"
+
+#define MAX_OUTLINE 2 * RS_CYLINDER_RIM_POINTS + RS_HULL_MAX_VERTICES
+#define MAX_CONTACTS 64
+
+typedef enum mode { MODE_FLIGHT, MODE_CONTACT } mode;
+
+/* A share of an impact's impulse acting at a constant rate over [start, end] (see seq_try_impact):
+ * an impact in progress has one to three. */
+typedef struct impact_pulse {
+    int impact;                 /* its record */
+    double start, end;          /* s */
+    double acceleration[3];     /* world */
+    double angular[3];          /* world */
+    bool closes;                /* the impact's last: it ends at t0 + dt */
+} impact_pulse;
+
+#define MAX_PULSES 16
+
+_Static_assert(RS_GROUND_MAX_PIECES <= 32, "a part's touched pieces fit an unsigned mask");
+
+typedef struct run_context {
+    const rs_scenario *sc;
+    const rs_sim_settings *set;
+    rs_run *run;
+    dWorldID world;
+    dBodyID body;
+    dJointGroupID contacts;
+    dThreadingImplementationID threading;
+    double gravity;
+    double inertia[9];                     /* vehicle frame, row-major */
+    mode mode;
+    impact_pulse pulses[MAX_PULSES];
+    int pulse_count;
+    dJointFeedback feedback[MAX_CONTACTS];   /* the contact joints' forces in the last step */
+    int feedback_count;
+    unsigned touching[RS_VEHICLE_MAX_PARTS];   /* bit k: in sustained contact with piece k at the
+                                                * last step */
+    double roll;                           /* accumulated roll, rad */
+    double trip_position[3];
+    double max_abs_roll;
+    bool tripped;
+    bool trip_is_impact;                   /* the trip so far is an impact, not a settling */
+    double trip_roll;                      /* the accumulated roll then, rad */
+    int segment_index;
+    double segment_start_time, segment_start_speed;
+    double next_sample_time;
+    /* Each part's clearance at clearance_state (a pose: impacts change no pose). */
+    double clearance[RS_VEHICLE_MAX_PARTS];
+    rs_body_state clearance_state;
+    bool clearance_valid;
+    /* The state when the vehicle last became slow: rest, once rest_hold confirms it. */
+    rs_body_state settled;
+    double settled_roll;
+    rs_outcome settled_outcome;            /* the accounts as they stood then */
+    int settled_samples;                   /* and the trajectory's length */
+} run_context;
+
+/* An impact's contact geometry (sim/impact_geometry.c), on which its model is set up. */
+typedef struct contact_geometry {
+    double normal[3], roll_axis[3], direction[3];   /* n, l, t */
+    double point[3];                                /* C */
+    double cg[3];                                   /* the CG of the representative pose */
+    unsigned parts;                                 /* bit i: part i is in the contact */
+} contact_geometry;
+
+/* ---- sim/rollover.c: state, pose, energy, the ODE world ---------------------------------- */
+
+void seq_get_state(const run_context *c, double time, rs_body_state *s);
+void seq_set_state(run_context *c, const rs_body_state *s);
+void seq_pose_of(const rs_body_state *s, rs_part_pose *pose);
+double seq_mechanical_energy(const run_context *c, const rs_body_state *s);
+int seq_roll_plane(const double R[9], const double n[3], double l[3], double t[3]);
+void seq_set_mode(run_context *c, mode m);
+
+/* ---- sim/flight.c ------------------------------------------------------------------------ */
+
+void seq_flight_step(run_context *c, const rs_body_state *s, double h, rs_body_state *out,
+                     double work[MAX_PULSES]);
+void seq_advance_in_flight(run_context *c, rs_body_state *s);
+
+/* ---- sim/touchdown.c --------------------------------------------------------------------- */
+
+bool seq_part_active(const run_context *c, int part, double clearance);
+const double *seq_clearances(run_context *c, const rs_body_state *s);
+int seq_deepest_overlap(run_context *c, const rs_body_state *s, rs_ground_contact *best);
+double seq_min_clearance(run_context *c, const rs_body_state *s);
+void seq_note_overlap(run_context *c, const rs_body_state *s);
+int seq_bisect_touchdown(run_context *c, rs_body_state *a, rs_body_state *b, int part,
+                         rs_ground_contact *touch, double work[MAX_PULSES]);
+
+/* ---- sim/impact_geometry.c --------------------------------------------------------------- */
+
+int seq_representative_geometry(const run_context *c, int part, const rs_body_state *s,
+                                const rs_ground_contact *touch, double duration,
+                                contact_geometry *g);
+
+/* ---- sim/impact_sequence.c --------------------------------------------------------------- */
+
+bool seq_over_duration(const rs_sim_settings *s);
+bool seq_try_impact(run_context *c, int part, rs_body_state *s, const rs_ground_contact *touch);
+bool seq_pulse_share(const impact_pulse *p, double from, double to, double *overlap,
+                     double *displacement);
+void seq_apply_pulses(const run_context *c, double t, double h, rs_body_state *s,
+                      double work[MAX_PULSES]);
+void seq_accept_pulses(run_context *c, const double work[MAX_PULSES], const rs_body_state *s);
+double seq_total_work(const run_context *c, const double work[MAX_PULSES]);
+bool seq_bottomed_out(const rs_part *part, double clearance);
+bool seq_bottom_out(run_context *c, rs_body_state *s);
+void seq_absorb_joining_parts(run_context *c, const double *clearance);
+
+/* ---- sim/contact.c ----------------------------------------------------------------------- */
+
+bool seq_advance_in_contact(run_context *c, rs_body_state *s, double *rest_timer);
+
+/* ---- sim/outcome.c ----------------------------------------------------------------------- */
+
+int seq_add_sample(run_context *c, const rs_body_state *s, double roll, bool impact);
+void seq_record_between(run_context *c, const rs_body_state *a, const rs_body_state *b,
+                        double roll_a, double roll_b, bool flight);
+void seq_track_roll(run_context *c, const rs_body_state *s);
+void seq_mark_trip(run_context *c, const rs_body_state *s, bool impact);
+void seq_finish_outcome(run_context *c, const rs_body_state *s, rs_run_end end);
+
+#endif
