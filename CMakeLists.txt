@@ -66,8 +66,11 @@ rollsim_require_pkg(PLPLOT plplot libplplot-dev)   # rollsim plot (run time: plp
 find_library(MATH_LIBRARY m REQUIRED)
 
 # The library: what the car is, what it rolls on, how it moves. Linked into the tool and the tests.
+# Its layers, each using only those beneath it: sim/base/ (the YAML config tree, units, errors,
+# the input domain) <- vehicle/, ground/ <- sim/ (the physics) <- tools/ (the command line).
 file(GLOB ROLLSIM_LIB_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/sim/*.c ${CMAKE_SOURCE_DIR}/vehicle/*.c ${CMAKE_SOURCE_DIR}/ground/*.c)
+  ${CMAKE_SOURCE_DIR}/sim/base/*.c ${CMAKE_SOURCE_DIR}/vehicle/*.c ${CMAKE_SOURCE_DIR}/ground/*.c
+  ${CMAKE_SOURCE_DIR}/sim/*.c)
 add_library(rollsim_core STATIC ${ROLLSIM_LIB_SOURCES})
 target_include_directories(rollsim_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(rollsim_core PUBLIC _DEFAULT_SOURCE

@@ -11,7 +11,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "sim/config.h"
+#include "sim/base/config.h"
 #include "vehicle/vehicle.h"
 
 typedef enum rs_ground_shape {

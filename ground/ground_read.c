@@ -45,7 +45,7 @@
 #include <string.h>
 
 #include "ground/ground_internal.h"
-#include "sim/domain.h"
+#include "sim/base/domain.h"
 
 #define CONVENIENCE_EXTENT 1000.0   /* m: how far a curb or a ditch runs by default */
 

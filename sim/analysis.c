@@ -5,8 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/error.h"
-#include "sim/units.h"
+#include "sim/base/error.h"
+#include "sim/base/units.h"
 
 /* Intervals within this fraction of T (or of n T) are even (or a gap). */
 #define SAMPLING_TOLERANCE 0.02

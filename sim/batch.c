@@ -1,6 +1,6 @@
 #include "sim/batch.h"
 
-#include "sim/error.h"
+#include "sim/base/error.h"
 
 #include <limits.h>
 #include <omp.h>
@@ -73,7 +73,7 @@ int rs_batch_check_paths(const rs_batch_def *def, char *err, size_t errlen)
     char message[RS_BATCH_ERROR_MAX] = "";
     int status = rs_scenario_build(def->source, texts, a.count, scenario, message, sizeof message);
     free(scenario);
-    /* The configuration reader's own words for a path nothing reads (sim/config.c). */
+    /* The configuration reader's own words for a path nothing reads (sim/base/config.c). */
     if (status != 0 && strstr(message, ": unknown key")) {
         snprintf(err, errlen, "%s", message);
         return -1;

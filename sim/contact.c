@@ -7,7 +7,7 @@
 #include <ode/ode.h>
 #include <string.h>
 
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 
 #define MAX_POINTS_PER_PART 3
 

@@ -5,7 +5,7 @@
 #include <nlopt.h>
 #include <stdio.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 /* A pose or parameter set the model rejects costs this much more than any real misfit, so the
  * optimiser walks back into the valid region. */

@@ -7,7 +7,7 @@
 
 #include <ode/ode.h>
 
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 
 /* One flight step from s: ODE turns the body, the CG moves on its exact parabola, impacts in
  * progress add their share. */

@@ -3,7 +3,7 @@
 
 #include <math.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 const char *rs_impact_status_message(rs_impact_status status)
 {

@@ -6,7 +6,7 @@
 
 #include <string.h>
 
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 
 /* The pose `delay` after s if nothing touched: CG on its parabola, rotation at the constant
  * angular velocity of s. Cheap, and exact for rotation about a principal axis. */

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 
 /* Whether an impact's impulse acts over its duration (spread, phased), the ground's push on the
  * parts of its contact region meanwhile. */

@@ -13,8 +13,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "sim/base/vec3.h"
 #include "sim/rollover.h"
-#include "sim/vec3.h"
 
 /* Vehicle-to-world rotation for travel along +x with the leading side first, rolled toward the
  * leading side by `roll`: the vehicle's left (driver's side, +y) points along +x when the driver's

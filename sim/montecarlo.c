@@ -18,7 +18,7 @@
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
 
-#include "sim/error.h"
+#include "sim/base/error.h"
 
 #define MC_MAX_PARAMETERS 3
 #define MC_PARAMETER_MAX 128

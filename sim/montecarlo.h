@@ -2,7 +2,7 @@
  * values of each sample, and the summaries of many outcomes.
  *
  * Pure functions on plain structs: no I/O, no allocation, no global or static mutable state, so
- * every function may run on any number of threads at once. Values are SI (sim/units.h).
+ * every function may run on any number of threads at once. Values are SI (sim/base/units.h).
  *
  * Distributions, as typed (spaces anywhere between the tokens; every parameter a quantity with an
  * optional unit, all of one dimension, or all bare numbers):
@@ -43,7 +43,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 typedef enum rs_distribution_kind {
     RS_DIST_NORMAL = 0,

@@ -21,7 +21,7 @@
  * and sim/outcome.c (roll, trip, trajectory, outcome). */
 #include "sim/rollover_internal.h"
 
-#include "sim/domain.h"
+#include "sim/base/domain.h"
 
 #include <ode/ode.h>
 #include <stdarg.h>
@@ -29,7 +29,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 
 const char *rs_rest_orientation_name(rs_rest_orientation o)
 {
@@ -54,7 +54,7 @@ static void quiet_ode_message(int errnum, const char *msg, va_list ap)
 }
 
 /* ODE's internal errors and failed assertions must not return (ODE aborts if they do). The input
- * domain (sim/domain.h) and the state check after every step are there so that none is ever
+ * domain (sim/base/domain.h) and the state check after every step are there so that none is ever
  * reached; should one be, the process ends with a message saying so and exit status 1 rather
  * than a bare abort. */
 static void ode_internal_error(int errnum, const char *msg, va_list ap)
@@ -242,7 +242,7 @@ static bool all_finite(const double *values, int count)
     return true;
 }
 
-/* After each step: a state ODE can go on from, finite and within sim/domain.h's speeds, rates
+/* After each step: a state ODE can go on from, finite and within sim/base/domain.h's speeds, rates
  * and distances. Else the run ends with an error naming the time, the state and the settings to
  * suspect. Only reads the state: the physics is unchanged. */
 static int check_state(run_context *c, const rs_body_state *s)

@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/domain.h"
-#include "sim/error.h"
+#include "sim/base/domain.h"
+#include "sim/base/error.h"
 
 rs_sim_settings rs_default_sim_settings(void)
 {

@@ -82,7 +82,7 @@ typedef struct rs_sim_settings {
     double rest_hold;                /* ... for this long (s) is rest */
     double max_time;                 /* s after release */
     int max_impacts;
-    int max_steps;                   /* the step budget: RS_DEFAULT_MAX_STEPS (sim/domain.h) */
+    int max_steps;                   /* the step budget: RS_DEFAULT_MAX_STEPS (sim/base/domain.h) */
     double trajectory_rate;          /* Hz of trajectory.csv samples */
 } rs_sim_settings;
 

@@ -5,7 +5,7 @@
 
 #include <string.h>
 
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 
 /* ---- ground queries -------------------------------------------------------------------- */
 

@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sim/base/vec3.h"
 #include "sim/rollover.h"
-#include "sim/vec3.h"
 #include "tests/cli_run.h"
 #include "tests/scenario_helpers.h"
 #include "tests/temp_dir.h"

@@ -8,7 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "sim/config.h"
+#include "sim/base/config.h"
 
 #define SCENARIO                                                                               \
     "# a scenario\n"                     /* 1 */                                               \

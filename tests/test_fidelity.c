@@ -11,7 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sim/config.h"
+#include "sim/base/config.h"
 #include "sim/rollover.h"
 #include "tests/scenario_helpers.h"
 #include "tests/test_helpers.h"

@@ -9,7 +9,7 @@
 #include <ccd/ccd.h>
 
 #include "ground/ground.h"
-#include "sim/config.h"
+#include "sim/base/config.h"
 #include "vehicle/vehicle.h"
 
 /* ---------------------------------------------------------------------------------------------

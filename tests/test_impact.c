@@ -4,7 +4,7 @@
 
 #include <string.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 #include "tests/test_helpers.h"
 
 /* The paper's first impact (tests/data/impacts-2008-01-0178.csv, row 1) at a pose inside its

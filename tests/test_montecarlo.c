@@ -8,7 +8,7 @@
 
 #include <gsl/gsl_statistics_double.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 #include "tests/test_helpers.h"
 
 #define STAT_SAMPLES 20000

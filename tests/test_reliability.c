@@ -14,8 +14,8 @@
 #include <unistd.h>
 
 #include "sim/analysis.h"
-#include "sim/config.h"
-#include "sim/domain.h"
+#include "sim/base/config.h"
+#include "sim/base/domain.h"
 #include "sim/rollover.h"
 #include "sim/scenario.h"
 #include "tests/cli_run.h"

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "ground/ground.h"
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 #include "tests/scenario_helpers.h"
 #include "tests/test_helpers.h"
 

@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 #define PI 3.14159265358979323846
 #define SENTINEL (-12345.0)

@@ -8,8 +8,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "sim/config.h"
-#include "sim/units.h"
+#include "sim/base/config.h"
+#include "sim/base/units.h"
 #include "tests/test_helpers.h"
 
 #define CONFIGS ROLLSIM_TEST_DATA "/../../configs/vehicles/"

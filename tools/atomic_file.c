@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "sim/error.h"
+#include "sim/base/error.h"
 
 /* A device, a FIFO or a terminal: written where it is, never renamed over. */
 static bool is_special_file(const char *path)

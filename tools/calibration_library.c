@@ -7,7 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "sim/config.h"
+#include "sim/base/config.h"
 
 static const char *const role_names[] = {"calibration", "held_out", NULL};
 

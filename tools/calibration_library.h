@@ -8,8 +8,8 @@
  *       role: calibration                                  # calibration or held_out
  *       source: "SAE 2008-01-0178, test 1"                 # free text, optional
  *
- * Read with the configuration reader (sim/config.h), so a mistake is refused with the file, the
- * line and the key, an unknown key with the nearest valid ones. */
+ * Read with the configuration reader (sim/base/config.h), so a mistake is refused with the file,
+ * the line and the key, an unknown key with the nearest valid ones. */
 #ifndef ROLLSIM_TOOLS_CALIBRATION_LIBRARY_H
 #define ROLLSIM_TOOLS_CALIBRATION_LIBRARY_H
 

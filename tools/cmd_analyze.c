@@ -8,8 +8,8 @@
 #include <string.h>
 
 #include "sim/analysis.h"
-#include "sim/domain.h"
-#include "sim/error.h"
+#include "sim/base/domain.h"
+#include "sim/base/error.h"
 #include "tools/atomic_file.h"
 #include "tools/cli.h"
 #include "tools/csv_cells.h"

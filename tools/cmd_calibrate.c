@@ -6,9 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sim/base/config.h"
+#include "sim/base/error.h"
 #include "sim/batch.h"
-#include "sim/config.h"
-#include "sim/error.h"
 #include "tools/calibration_library.h"
 #include "tools/cli.h"
 #include "tools/csv_cells.h"

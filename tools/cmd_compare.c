@@ -12,7 +12,7 @@
 #include <sys/stat.h>
 
 #include "sim/analysis.h"
-#include "sim/error.h"
+#include "sim/base/error.h"
 #include "sim/rollover.h"
 #include "tools/atomic_file.h"
 #include "tools/cli.h"

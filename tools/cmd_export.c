@@ -7,11 +7,11 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "sim/domain.h"
-#include "sim/error.h"
-#include "sim/input_file.h"
+#include "sim/base/domain.h"
+#include "sim/base/error.h"
+#include "sim/base/input_file.h"
+#include "sim/base/vec3.h"
 #include "sim/scenario.h"
-#include "sim/vec3.h"
 #include "tools/atomic_file.h"
 #include "tools/cli.h"
 #include "tools/gltf.h"

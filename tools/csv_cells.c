@@ -8,9 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/domain.h"
-#include "sim/error.h"
-#include "sim/input_file.h"
+#include "sim/base/domain.h"
+#include "sim/base/error.h"
+#include "sim/base/input_file.h"
 
 /* The rows so far and the row being read, as libcsv hands the fields over. */
 typedef struct cells_builder {

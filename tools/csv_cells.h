@@ -5,7 +5,7 @@
 
 #include <stddef.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 typedef struct rs_csv_cells {
     char ***cells;             /* cells[row][column]; row 0 the header; an empty cell NULL */

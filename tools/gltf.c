@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/error.h"
+#include "sim/base/error.h"
 #include "tools/atomic_file.h"
 
 /* ---- the document and its binary buffer -------------------------------------------------- */

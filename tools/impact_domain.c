@@ -3,8 +3,8 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "sim/domain.h"
-#include "sim/error.h"
+#include "sim/base/domain.h"
+#include "sim/base/error.h"
 
 /* lo <= value <= hi (so finite), or -1 with err naming the option, the range and the unit. */
 static int within(const char *option, double value, double lo, double hi, const char *unit,

@@ -1,6 +1,6 @@
 /* The domain of the impact commands (impact, fit-impact): their inputs checked against
- * sim/domain.h's bounds before the model sees them, and their outputs checked finite before they
- * are printed, so that neither ever prints inf or nan (docs/reliability.md). */
+ * sim/base/domain.h's bounds before the model sees them, and their outputs checked finite before
+ * they are printed, so that neither ever prints inf or nan (docs/reliability.md). */
 #ifndef ROLLSIM_TOOLS_IMPACT_DOMAIN_H
 #define ROLLSIM_TOOLS_IMPACT_DOMAIN_H
 

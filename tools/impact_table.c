@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 #include "tools/csv_cells.h"
 
 typedef struct row_reader {

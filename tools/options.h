@@ -6,7 +6,7 @@
 #include <stdbool.h>
 #include <stdio.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 typedef enum rs_option_kind {
     RS_OPTION_QUANTITY,     /* a number with an optional unit of `dimension` */

@@ -6,7 +6,7 @@
 
 #include <stdio.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 struct rs_scenario;
 

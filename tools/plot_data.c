@@ -9,8 +9,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "sim/domain.h"
-#include "sim/input_file.h"
+#include "sim/base/domain.h"
+#include "sim/base/input_file.h"
 #include "tools/csv_cells.h"
 #include "tools/run_output.h"
 

@@ -8,8 +8,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "sim/base/units.h"
 #include "sim/scenario.h"
-#include "sim/units.h"
 
 /* ---- settings ---------------------------------------------------------------------------- */
 

@@ -4,7 +4,7 @@
 
 #include <stdio.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 /* "  label ........ value unit" with `decimals` after the point. */
 void rs_report_row(FILE *out, const char *label, double value_si, rs_dimension dim,

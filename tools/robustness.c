@@ -10,8 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/config.h"
-#include "sim/error.h"
+#include "sim/base/config.h"
+#include "sim/base/error.h"
 #include "sim/montecarlo.h"
 #include "tools/atomic_file.h"
 #include "tools/batch_output.h"

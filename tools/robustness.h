@@ -20,10 +20,10 @@
 #include <stdbool.h>
 #include <stdio.h>
 
+#include "sim/base/units.h"
 #include "sim/batch.h"
 #include "sim/rollover.h"
 #include "sim/scenario.h"
-#include "sim/units.h"
 
 #define RS_ROBUSTNESS_MAX_NEIGHBOURS 10000
 #define RS_ROBUSTNESS_MAX_INPUTS RS_BATCH_MAX_ASSIGNMENTS

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 #include "tools/atomic_file.h"
 #include "tools/report.h"
 

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/config.h"
+#include "sim/base/config.h"
 #include "tools/options.h"
 
 int rs_is_sweep_file(const char *path)

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/error.h"
+#include "sim/base/error.h"
 
 /* "25.5mph" or " 0.3 " into a number and the unit text after it (trimmed). */
 static int split_value(const char *text, const char *end, double *number, char *unit,

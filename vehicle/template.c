@@ -41,7 +41,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sim/error.h"
+#include "sim/base/error.h"
 #include "vehicle/vehicle_internal.h"
 
 #define WINDOW_RAKE_DEG 60.0   /* from vertical; estimate: a 1990s passenger-car windshield */

@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/domain.h"
-#include "sim/error.h"
+#include "sim/base/domain.h"
+#include "sim/base/error.h"
 
 #include "vehicle/vehicle_internal.h"
 

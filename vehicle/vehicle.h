@@ -9,7 +9,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "sim/config.h"
+#include "sim/base/config.h"
 
 /* What a part is, which selects its default contact parameters. */
 typedef enum rs_part_kind {

@@ -1,4 +1,4 @@
-/* Reading a vehicle from its YAML map (configs/vehicles/ *.yaml), through sim/config.h so that
+/* Reading a vehicle from its YAML map (configs/vehicles/ *.yaml), through sim/base/config.h so that
  * every key is checked, unit-converted and located in messages.
  *
  *   name: ...
@@ -24,9 +24,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sim/config.h"
-#include "sim/domain.h"
-#include "sim/units.h"
+#include "sim/base/config.h"
+#include "sim/base/domain.h"
+#include "sim/base/units.h"
 #include "vehicle/vehicle_internal.h"
 
 typedef struct template_key {

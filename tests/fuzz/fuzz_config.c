@@ -1,8 +1,8 @@
-/* The YAML config reader (sim/config.c): parse, clone, read a few keys, check for unknown keys,
- * apply a --set; whatever the text, an error or a config, never a crash or a leak. */
+/* The YAML config reader (sim/base/config.c): parse, clone, read a few keys, check for unknown
+ * keys, apply a --set; whatever the text, an error or a config, never a crash or a leak. */
 #include "tests/fuzz/fuzz_input.h"
 
-#include "sim/config.h"
+#include "sim/base/config.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {

@@ -1,9 +1,9 @@
 /* The vehicle, ground and scenario builders (sim/scenario.c, vehicle/, ground/) from a fuzzed
  * YAML scenario whose vehicle is written inline; a scenario that builds is run for a few steps,
- * so that ODE and libccd only ever see values of the domain (sim/domain.h). */
+ * so that ODE and libccd only ever see values of the domain (sim/base/domain.h). */
 #include "tests/fuzz/fuzz_input.h"
 
-#include "sim/config.h"
+#include "sim/base/config.h"
 #include "sim/rollover.h"
 #include "sim/scenario.h"
 

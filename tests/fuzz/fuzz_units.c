@@ -1,9 +1,9 @@
-/* The unit parser (sim/units.c): a quantity, a range and a unit system in every dimension. */
+/* The unit parser (sim/base/units.c): a quantity, a range and a unit system in every dimension. */
 #include "tests/fuzz/fuzz_input.h"
 
 #include <math.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {

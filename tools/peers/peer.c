@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 
 static const rs_peer_engine *const peer_engines[] = {
     &rs_peer_ode,

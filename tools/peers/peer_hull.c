@@ -8,7 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 
 /* Points within this fraction of the hull's size of a plane lie on it. */
 #define COPLANAR_FRACTION 1e-9

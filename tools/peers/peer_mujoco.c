@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/vec3.h"
+#include "sim/base/vec3.h"
 #include "tools/peers/peer.h"
 
 #define XML_NAME "rollsim-peer.xml"

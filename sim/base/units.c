@@ -4,7 +4,7 @@
  * dimensions (lb is a mass and a force, g a mass and an acceleration): a lookup always names the
  * dimension it wants, so the requested dimension wins. No mutable state: every function is
  * reentrant. */
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 #include <ctype.h>
 #include <limits.h>
@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/error.h"
+#include "sim/base/error.h"
 
 #define UNITS_PI 3.14159265358979323846
 #define UNITS_IN_M 0.0254

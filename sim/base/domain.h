@@ -2,8 +2,8 @@
  * command line is checked against before a run (docs/reliability.md, "Input domains, limits and
  * fuzzing"). A value outside them is refused with an error that names the file, the key and the
  * range; nothing outside them ever reaches ODE or libccd. SI units. */
-#ifndef ROLLSIM_SIM_DOMAIN_H
-#define ROLLSIM_SIM_DOMAIN_H
+#ifndef ROLLSIM_SIM_BASE_DOMAIN_H
+#define ROLLSIM_SIM_BASE_DOMAIN_H
 
 /* Vehicle. */
 #define RS_MIN_VEHICLE_MASS 1.0          /* kg */

@@ -7,13 +7,13 @@
  * Errors name the file, the line and the key path ("configs/x.yaml:12: vehicle.mass: '-5 kg' must
  * be > 0"). The reader keeps the first error; later getters return their fallback, so a loader
  * can read a whole section and check once. */
-#ifndef ROLLSIM_SIM_CONFIG_H
-#define ROLLSIM_SIM_CONFIG_H
+#ifndef ROLLSIM_SIM_BASE_CONFIG_H
+#define ROLLSIM_SIM_BASE_CONFIG_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "sim/units.h"
+#include "sim/base/units.h"
 
 typedef struct rs_config rs_config;
 typedef struct rs_config_node rs_config_node;

@@ -1,4 +1,4 @@
-#include "sim/input_file.h"
+#include "sim/base/input_file.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -6,7 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "sim/error.h"
+#include "sim/base/error.h"
 
 static const char *file_kind(mode_t mode)
 {

@@ -1,7 +1,7 @@
 /* Small 3-vector and rotation helpers (row-major 3x3 matrices; quaternions w, x, y, z as ODE
  * stores them). Inline: they sit on the hot path of every step. */
-#ifndef ROLLSIM_SIM_VEC3_H
-#define ROLLSIM_SIM_VEC3_H
+#ifndef ROLLSIM_SIM_BASE_VEC3_H
+#define ROLLSIM_SIM_BASE_VEC3_H
 
 #include <math.h>
 

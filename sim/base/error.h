@@ -1,6 +1,6 @@
 /* Error messages into a caller's buffer: the one way rollsim's functions report bad input. */
-#ifndef ROLLSIM_SIM_ERROR_H
-#define ROLLSIM_SIM_ERROR_H
+#ifndef ROLLSIM_SIM_BASE_ERROR_H
+#define ROLLSIM_SIM_BASE_ERROR_H
 
 #include <stdarg.h>
 #include <stddef.h>

@@ -4,8 +4,8 @@
  * CSV headers). A bare number is taken as SI. Functions that can fail on user input return 0 on
  * success and -1 on failure, and then write a one-line message into err (never NULL-terminated
  * past errlen) that quotes the text and says what was expected. */
-#ifndef ROLLSIM_SIM_UNITS_H
-#define ROLLSIM_SIM_UNITS_H
+#ifndef ROLLSIM_SIM_BASE_UNITS_H
+#define ROLLSIM_SIM_BASE_UNITS_H
 
 #include <stddef.h>
 

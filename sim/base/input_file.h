@@ -1,7 +1,7 @@
 /* Opening an input file safely: a regular file only (a FIFO, a device or a directory is refused
  * before anything is read, and opening never blocks), no larger than a limit known beforehand. */
-#ifndef ROLLSIM_SIM_INPUT_FILE_H
-#define ROLLSIM_SIM_INPUT_FILE_H
+#ifndef ROLLSIM_SIM_BASE_INPUT_FILE_H
+#define ROLLSIM_SIM_BASE_INPUT_FILE_H
 
 #include <stddef.h>
 #include <stdio.h>

@@ -5,11 +5,11 @@
  * Ownership: the rs_config owns every node, every string in them, the interned file names (one
  * per file read, kept for the config's lifetime so nodes of included files can point at them)
  * and the set of valid (asked-for) paths. No global mutable state. */
-#include "sim/config.h"
+#include "sim/base/config.h"
 
-#include "sim/domain.h"
-#include "sim/error.h"
-#include "sim/input_file.h"
+#include "sim/base/domain.h"
+#include "sim/base/error.h"
+#include "sim/base/input_file.h"
 
 #include <errno.h>
 #include <limits.h>
