@@ -7,6 +7,7 @@
 #include "sim/montecarlo.h"
 
 #include <ctype.h>
+#include <stdbool.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -41,8 +42,9 @@ static const kind_info k_kinds[] = {
 
 #define KIND_COUNT (sizeof k_kinds / sizeof k_kinds[0])
 
-/* One parameter as typed: the dimensions it parses as and its SI value in each. A bare number
- * parses as every dimension (it is SI), so it is recorded as RS_DIM_NONE alone. */
+/* One parameter as typed: the dimensions it parses as and its SI value in each. A bare number is
+ * dimensionless (RS_DIM_NONE alone); a bare zero is 0 in any unit, so it parses as every
+ * dimension (ANY_DIMS). */
 typedef struct parameter {
     char text[MC_PARAMETER_MAX];   /* trimmed */
     unsigned dims;                 /* bit d: a quantity of dimension d */
@@ -50,6 +52,7 @@ typedef struct parameter {
 } parameter;
 
 #define DIM_BIT(d) (1u << (unsigned)(d))
+#define ANY_DIMS (DIM_BIT(RS_DIM_COUNT) - 1u)
 
 const char *rs_distribution_kind_name(rs_distribution_kind kind)
 {
@@ -139,8 +142,8 @@ static int parse_parameter(const char *s, const char *end, parameter *p, char *e
 
     p->dims = 0;
     if (rs_parse_quantity(p->text, RS_DIM_NONE, &p->value[RS_DIM_NONE], NULL, 0) == 0) {
-        p->dims = DIM_BIT(RS_DIM_NONE);
-        return 0;
+        p->dims = p->value[RS_DIM_NONE] == 0.0 ? ANY_DIMS : DIM_BIT(RS_DIM_NONE);
+        return 0;   /* value[] is all zero for a zero */
     }
     for (int d = RS_DIM_NONE + 1; d < RS_DIM_COUNT; d++)
         if (rs_parse_quantity(p->text, (rs_dimension)d, &p->value[d], NULL, 0) == 0)
@@ -149,20 +152,30 @@ static int parse_parameter(const char *s, const char *end, parameter *p, char *e
 }
 
 /* The dimensions every parameter fits; an error if there are none, or if bare numbers and units
- * are mixed. */
+ * are mixed. A bare zero fits any (only zeros: dimensionless). */
 static int common_dims(const char *text, const kind_info *k, const parameter *params,
                        unsigned *common, char *err, size_t errlen)
 {
     const unsigned bare = DIM_BIT(RS_DIM_NONE);
     char have[128], before[128];
+    int seen[MC_MAX_PARAMETERS], seen_count = 0;   /* the parameters that are not zeros */
 
-    *common = params[0].dims;
-    for (int i = 1; i < k->parameter_count; i++) {
+    *common = ANY_DIMS;
+    for (int i = 0; i < k->parameter_count; i++) {
         const parameter *p = &params[i];
+        if (p->dims == ANY_DIMS)
+            continue;
+        if (seen_count == 0) {
+            *common = p->dims;
+            seen[seen_count++] = i;
+            continue;
+        }
+        const parameter *first = &params[seen[0]];
         if ((p->dims == bare) != (*common == bare)) {
-            const parameter *bare_one = p->dims == bare ? p : &params[0];
-            const parameter *unit_one = p->dims == bare ? &params[0] : p;
-            int bare_index = p->dims == bare ? i : 0, unit_index = p->dims == bare ? 0 : i;
+            const parameter *bare_one = p->dims == bare ? p : first;
+            const parameter *unit_one = p->dims == bare ? first : p;
+            int bare_index = p->dims == bare ? i : seen[0];
+            int unit_index = p->dims == bare ? seen[0] : i;
             describe_dims(unit_one->dims, have, sizeof have);
             return rs_error(err, errlen,
                             "'%s': %s '%s' has no unit but %s '%s' is %s: give every parameter "
@@ -173,20 +186,24 @@ static int common_dims(const char *text, const kind_info *k, const parameter *pa
         if ((*common & p->dims) == 0) {
             describe_dims(p->dims, have, sizeof have);
             describe_dims(*common, before, sizeof before);
-            if (i == 1)
+            if (seen_count == 1)
                 return rs_error(err, errlen,
                                 "'%s': %s '%s' is %s but %s '%s' is %s: every parameter needs "
                                 "the same dimension",
-                                text, k->parameters[i], p->text, have, k->parameters[0],
-                                params[0].text, before);
+                                text, k->parameters[i], p->text, have, k->parameters[seen[0]],
+                                first->text, before);
             return rs_error(err, errlen,
                             "'%s': %s '%s' is %s but %s and %s are %s: every parameter needs "
                             "the same dimension",
-                            text, k->parameters[i], p->text, have, k->parameters[0],
-                            k->parameters[1], before);
+                            text, k->parameters[i], p->text, have, k->parameters[seen[0]],
+                            k->parameters[seen[1]], before);
         }
         *common &= p->dims;
+        if (seen_count < MC_MAX_PARAMETERS)
+            seen[seen_count++] = i;
     }
+    if (seen_count == 0)
+        *common = bare;
     return 0;
 }
 
@@ -269,6 +286,15 @@ static int parse_distribution(const char *text, rs_dimension want, rs_distributi
     if (common_dims(s, k, params, &common, err, errlen) != 0)
         return -1;
     rs_dimension value_dim = RS_DIM_NONE;   /* the dimension the values are read in */
+    if (common == DIM_BIT(RS_DIM_NONE) && want != RS_DIM_NONE && want != RS_DIM_COUNT) {
+        bool all_zero = true;
+        for (int i = 0; i < count; i++)
+            all_zero = all_zero && params[i].value[RS_DIM_NONE] == 0.0;
+        if (!all_zero)
+            return rs_error(err, errlen, "'%s' has no unit, expected %s %s (%s)", s,
+                            article(rs_dimension_name(want)), rs_dimension_name(want),
+                            rs_dimension_units(want));
+    }
     if (common != DIM_BIT(RS_DIM_NONE)) {
         char have[128];
         describe_dims(common, have, sizeof have);

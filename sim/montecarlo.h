@@ -5,7 +5,8 @@
  * every function may run on any number of threads at once. Values are SI (sim/base/units.h).
  *
  * Distributions, as typed (spaces anywhere between the tokens; every parameter a quantity with an
- * optional unit, all of one dimension, or all bare numbers):
+ * unit, all of one dimension, or all bare numbers for a dimensionless key; a zero may stand bare,
+ * "uniform(0, 2 m/s)"):
  *   normal(mean, sd)           sd > 0                     "normal(30mph, 1mph)"
  *   uniform(lo, hi)            lo < hi                    "uniform(0.1, 0.3)"
  *   triangular(lo, mode, hi)   lo < hi, lo <= mode <= hi  "triangular(20deg, 23deg, 26deg)"
@@ -53,7 +54,7 @@ typedef enum rs_distribution_kind {
 
 /* The parameters in SI: normal a = mean, b = sd; uniform a = lo, b = hi; triangular a = lo,
  * b = mode, c = hi. Unused parameters are 0. dimension is what the units said (RS_DIM_NONE when
- * all parameters are bare numbers, i.e. SI of whatever the key is). */
+ * all parameters are bare numbers: a dimensionless value). */
 typedef struct rs_distribution {
     rs_distribution_kind kind;
     double a, b, c;
@@ -73,7 +74,8 @@ const char *rs_distribution_kind_name(rs_distribution_kind kind);
 int rs_parse_distribution(const char *text, rs_distribution *d, char *err, size_t errlen);
 
 /* The same for a key of dimension dim: units of another dimension are an error ("... is a
- * speed, expected a length (m, cm, mm, km, in, ft)"); bare numbers are SI of dim. On success
+ * speed, expected a length (m, cm, mm, km, in, ft)"), and so are bare non-zero numbers for a
+ * dimensional dim ("'normal(30, 1)' has no unit, expected a speed (...)"). On success
  * d->dimension is dim. */
 int rs_parse_distribution_as(const char *text, rs_dimension dim, rs_distribution *d, char *err,
                              size_t errlen);

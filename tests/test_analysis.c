@@ -833,7 +833,7 @@ static void test_neighbouring_impacts_are_marked(void **state)
     static const bool expected[2][3] = {{true, true, false}, {false, false, false}};
     for (int k = 0; k < 2; k++) {
         cli_run run = run_cli((const char *const[]){"analyze", path, "--step", steps[k],
-                                                    "--impact", "0.5:0.55,0.6:0.65,1.2:1.25",
+                                                    "--impact", "0.5:0.55s,0.6:0.65s,1.2:1.25s",
                                                     "--json", NULL});
         if (run.status != RS_EXIT_OK) fail_msg("status %d: %s", run.status, run.err);
         cJSON *json = cJSON_Parse(run.out);
@@ -850,7 +850,7 @@ static void test_neighbouring_impacts_are_marked(void **state)
         free_run(&run);
     }
     cli_run run = run_cli((const char *const[]){"analyze", path, "--impact",
-                                                "0.5:0.55,0.6:0.65,1.2:1.25", NULL});
+                                                "0.5:0.55s,0.6:0.65s,1.2:1.25s", NULL});
     assert_int_equal(run.status, RS_EXIT_OK);
     assert_contains(run.out, " 1! ");
     assert_contains(run.out, " 3  ");
@@ -881,7 +881,7 @@ static void test_reads_a_tracked_csv(void **state)
     write_tracked_csv(dir, "named.csv", "time,cx,cy,cz,phi,theta,psi", -1, path, sizeof path);
     run = run_cli((const char *const[]){"analyze", path, "--columns",
                                         "time,cx,cy,cz,phi,theta,psi", "--input-units",
-                                        "s,ft,deg", "--impact", "0.5:0.7", "--csv", NULL});
+                                        "s,ft,deg", "--impact", "0.5:0.7s", "--csv", NULL});
     if (run.status != RS_EXIT_OK) fail_msg("status %d: %s", run.status, run.err);
     assert_contains(run.out, "impact,window_start_s,window_end_s,pre_s,post_s,dt_s");
     assert_contains(run.out, "vy_i_mps,vy_i_unc_mps");

@@ -593,7 +593,7 @@ static void test_calibrate_reproduces_synthetic_targets(void **state)
     for (int i = 0; i < 2; i++)
         n += snprintf(targets + n, sizeof targets - (size_t)n,
                       "  - {impact: %d, dvy: {value: %.6f m/s, uncertainty: 0.2 m/s},\n"
-                      "     dvz: {value: %.6f, uncertainty: 0.2},\n"
+                      "     dvz: {value: %.6f m/s, uncertainty: 0.2 m/s},\n"
                       "     dw: {value: %.4f deg/s, uncertainty: 5 deg/s}}\n",
                       i + 1, truth.change[i].ground, truth.change[i].vertical,
                       truth.change[i].roll_rate / DEGREE);
@@ -693,6 +693,23 @@ static void test_sweep_without_vary_is_refused(void **state)
 /* A misspelt key fails every run alike, so it is refused before any runs, by name, with the
  * nearest valid paths, exit status 2 and no CSV: for sweep's --vary, montecarlo's --vary and
  * calibrate's --free. (A value that only some runs refuse is a failed row: see below.) */
+/* A grid of bare numbers for a dimensional key: every run fails, saying which unit it lacks; a
+ * bare zero beside a unit is fine. */
+static void test_sweep_values_need_units(void **state)
+{
+    (void)state;
+    cli_run run = run_cli((const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary",
+                                                "launch.speed=30,32", "--quiet", NULL});
+    assert_int_equal(run.status, RS_EXIT_FAILURE);
+    assert_contains(run.err, "'30' has no unit, expected a speed");
+    free_run(&run);
+    run = run_cli((const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary",
+                                        "launch.platform_angle=0,23deg", "--quiet", NULL});
+    assert_int_equal(run.status, RS_EXIT_OK);
+    assert_contains(run.out, "launch.platform_angle[deg]");
+    free_run(&run);
+}
+
 static void test_unknown_batch_key_is_refused(void **state)
 {
     temp_dir *dir = *state;
@@ -1035,6 +1052,7 @@ int main(void)
         WITH_DIR(test_calibrate_reproduces_synthetic_targets),
         cmocka_unit_test(test_sweep_malformed_vary_is_named),
         cmocka_unit_test(test_sweep_without_vary_is_refused),
+        cmocka_unit_test(test_sweep_values_need_units),
         WITH_DIR(test_unknown_batch_key_is_refused),
         cmocka_unit_test(test_montecarlo_unknown_distribution_is_named),
         cmocka_unit_test(test_montecarlo_zero_samples_is_refused),

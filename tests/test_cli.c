@@ -320,10 +320,10 @@ static void test_impact_si_and_mixed_unit_forms_give_identical_json(void **state
     char weight[40], k[40], vz[40], omega[40], phi[40], r[40];
     snprintf(weight, sizeof weight, "%.17g N", 4494.0 * (POUND * 9.80665));
     snprintf(k, sizeof k, "%.17g m", 2.12 * FOOT);
-    snprintf(vz, sizeof vz, "%.17g", -3.4 * MPH);   /* a bare number is SI */
+    snprintf(vz, sizeof vz, "%.17g m/s", -3.4 * MPH);
     snprintf(omega, sizeof omega, "%.17grad/s", -62.0 * DEGREE);
     snprintf(phi, sizeof phi, "%.17g rad", 100.18 * DEGREE);
-    snprintf(r, sizeof r, "%.17g", 37.596 * INCH);
+    snprintf(r, sizeof r, "%.17g m", 37.596 * INCH);
     const char *const si[] = {
         "impact", "--weight", weight, "--k", k, "--vy", "13.18768 m/s", "--vz", vz,
         "--omega", omega, "--phi", phi, "--r", r, "--e", "0.48", "--mu", "-0.421",
@@ -569,6 +569,16 @@ static void test_impact_nan_is_refused(void **state)
     (void)state;
     impact_fails("--vz", (const char *const[]){"--vz", "nan", NULL}, RS_EXIT_USAGE,
                  (const char *const[]){"--vz", "'nan'", "finite", NULL});
+}
+
+/* A dimensional flag needs its unit: 4494 is not 4494 lb (nor kg), 100.2 not 100.2 deg. */
+static void test_impact_bare_numbers_are_refused(void **state)
+{
+    (void)state;
+    impact_fails("--weight", (const char *const[]){"--weight", "4494", NULL}, RS_EXIT_USAGE,
+                 (const char *const[]){"--weight", "'4494' has no unit", "N, kN, lbf, lb", NULL});
+    impact_fails("--phi", (const char *const[]){"--phi", "100.2", NULL}, RS_EXIT_USAGE,
+                 (const char *const[]){"--phi", "'100.2' has no unit", "rad, deg", NULL});
 }
 
 static void test_impact_negative_mass_is_refused(void **state)
@@ -1225,6 +1235,7 @@ int main(void)
         cmocka_unit_test(test_impact_option_given_twice_is_refused),
         cmocka_unit_test(test_impact_option_without_value_is_refused),
         cmocka_unit_test(test_impact_nan_is_refused),
+        cmocka_unit_test(test_impact_bare_numbers_are_refused),
         cmocka_unit_test(test_impact_negative_mass_is_refused),
         cmocka_unit_test(test_impact_weight_and_mass_together_are_refused),
         cmocka_unit_test(test_impact_separating_contact_is_refused),

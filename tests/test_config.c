@@ -167,8 +167,8 @@ static void test_quantities_with_units(void **state)
     const rs_config_node *pieces = rs_config_get(&r, ground, "pieces", RS_CONFIG_SEQUENCE, true);
     const rs_config_node *p0 = rs_config_item(pieces, 0);
     const rs_config_node *normal = rs_config_get(&r, p0, "normal", RS_CONFIG_SEQUENCE, true);
-    assert_close(rs_config_node_quantity(&r, rs_config_item(normal, 2), RS_DIM_LENGTH), 1.0, 0);
-    assert_close(rs_config_node_quantity(&r, rs_config_item(normal, 0), RS_DIM_LENGTH), 0.0, 0);
+    assert_close(rs_config_node_quantity(&r, rs_config_item(normal, 2), RS_DIM_NONE), 1.0, 0);
+    assert_close(rs_config_node_quantity(&r, rs_config_item(normal, 0), RS_DIM_NONE), 0.0, 0);
     assert_false(r.failed);
     rs_config_free(c);
 }
@@ -377,7 +377,7 @@ static void test_first_error_wins(void **state)
     rs_config_free(c);
 
     /* rs_config_fail on its own: NULL node names the document; a node names its place. */
-    rs_config *d = parse_ok("doc.yaml", "x:\n  y: 1\n");
+    rs_config *d = parse_ok("doc.yaml", "x:\n  y: 1 m\n");
     rs_config_reader r2 = {0};
     r2.config = d;
     rs_config_fail(&r2, NULL, "bad %d", 3);
@@ -918,7 +918,7 @@ static void test_duplicate_key(void **state)
 {
     (void)state;
     char err[512];
-    parse_fails("launch:\n  speed: 1\n  angle: 2\n  speed: 3\n", err, sizeof err);
+    parse_fails("launch:\n  speed: 1 m/s\n  angle: 2\n  speed: 3 m/s\n", err, sizeof err);
     assert_string_equal(err, "bad.yaml:4: duplicate key 'launch.speed' (first on line 2)");
 }
 

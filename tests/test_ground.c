@@ -1046,7 +1046,8 @@ static void test_read_errors(void **state)
     (void)state;
     read_fails("ground:\n"
                "  pieces:\n"
-               "    - {type: box, center: [0, 0, 0], half_extents: [1, 1, 1], surface: gras}\n",
+               "    - {type: box, center: [0, 0, 0], half_extents: [1 m, 1 m, 1 m],"
+               " surface: gras}\n",
                "scene.yaml:3: ground.pieces.0.surface: unknown surface 'gras' (known: asphalt, "
                "concrete, grass, soil)");
     read_fails("ground:\n"
@@ -1086,25 +1087,26 @@ static void test_read_errors(void **state)
                "scene.yaml:3: ground.pieces.0: missing key 'center'");
     read_fails("ground:\n"
                "  pieces:\n"
-               "    - {type: hull, vertices: [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}\n",
+               "    - {type: hull, vertices: [[0, 0, 0], [1 m, 0, 0], [0, 1 m, 0]]}\n",
                "scene.yaml:3: ground.pieces.0.vertices: a hull needs 4 to 64 vertices, got 3");
     read_fails("ground:\n"
                "  pieces:\n"
-               "    - {type: hull, vertices: [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]]}\n",
+               "    - {type: hull, vertices: [[0, 0, 0], [1 m, 0, 0], [0, 1 m, 0], [1 m, 1 m,"
+               " 0]]}\n",
                "scene.yaml:3: ground.pieces.0.vertices: the 4 vertices are coplanar");
     read_fails("ground:\n"
                "  pieces:\n"
                "    - type: hull\n"
                "      vertices:\n"
                "        - [0, 0, 0]\n"
-               "        - [1, 0, 0]\n"
-               "        - [0.2, 0.2, 0.2]\n"   /* inside the tetrahedron */
-               "        - [0, 1, 0]\n"
-               "        - [0, 0, 1]\n",
+               "        - [1 m, 0, 0]\n"
+               "        - [0.2 m, 0.2 m, 0.2 m]\n"   /* inside the tetrahedron */
+               "        - [0, 1 m, 0]\n"
+               "        - [0, 0, 1 m]\n",
                "scene.yaml:7: ground.pieces.0.vertices.2: vertex 2 [0.2 m, 0.2 m, 0.2 m] lies");
     read_fails("ground:\n"
                "  pieces:\n"
-               "    - {type: hull, vertices: [[0, 0, 0], [1, 0, 0], [0, 1, 0], 5]}\n",
+               "    - {type: hull, vertices: [[0, 0, 0], [1 m, 0, 0], [0, 1 m, 0], 5]}\n",
                "ground.pieces.0.vertices.3: expected a vertex [x, y, z]");
     read_fails("ground:\n"
                "  zones:\n"

@@ -138,11 +138,18 @@ static void test_parse_as_a_key_dimension(void **state)
     rs_distribution d = parse_as_ok("normal(30mph, 1mph)", RS_DIM_SPEED);
     assert_int_equal(d.dimension, RS_DIM_SPEED);
     assert_close(d.a, 13.4112, 1e-12);
-    /* Bare numbers are SI of the key's dimension. */
-    d = parse_as_ok("uniform(12, 14)", RS_DIM_SPEED);
+    /* A dimensional key's numbers need a unit; a zero may stand bare. */
+    assert_parse_error("uniform(12, 14)", RS_DIM_SPEED, "has no unit",
+                       "expected a speed (m/s, km/h, kph, mph, ft/s)", NULL);
+    d = parse_as_ok("uniform(0, 14 m/s)", RS_DIM_SPEED);
     assert_int_equal(d.dimension, RS_DIM_SPEED);
-    assert_close(d.a, 12.0, 0.0);
+    assert_close(d.a, 0.0, 0.0);
     assert_close(d.b, 14.0, 0.0);
+    d = parse_as_ok("triangular(-2mph, 0, 2mph)", RS_DIM_SPEED);
+    assert_close(d.b, 0.0, 0.0);
+    assert_close(d.c, 0.89408, 1e-12);
+    d = parse_as_ok("uniform(0, 1)", RS_DIM_NONE);
+    assert_close(d.b, 1.0, 0.0);
     d = parse_as_ok("uniform(0.1, 0.3)", RS_DIM_NONE);
     assert_int_equal(d.dimension, RS_DIM_NONE);
 

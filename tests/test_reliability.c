@@ -188,7 +188,8 @@ static void test_inertia_against_the_triangle_inequality_is_refused(void **state
     const char *vehicle = write_temp_file(dir, "thin.yaml",
         "name: thin\nmass: 1000 kg\ninertia: {ixx: 100, iyy: 100, izz: 1000}\n"
         "cg_height: 0.5 m\nparts:\n"
-        "  - {name: body, kind: body, shape: box, center: [0, 0, 0], half_extents: [2, 1, 0.5]}\n");
+        "  - {name: body, kind: body, shape: box, center: [0, 0, 0], half_extents: [2 m, 1 m,"
+        " 0.5 m]}\n");
     char text[512];
     snprintf(text, sizeof text, "type: dolly\nvehicle: %s\nlaunch: {speed: 30 mph}\n", vehicle);
     char err[512] = "";
@@ -204,7 +205,8 @@ static void test_a_cg_outside_every_part_is_refused(void **state)
     const char *vehicle = write_temp_file(dir, "floating.yaml",
         "name: floating\nmass: 1000 kg\ngyration: {roll: 0.6 m, pitch: 1.2 m, yaw: 1.2 m}\n"
         "cg_height: 0.5 m\nparts:\n"
-        "  - {name: body, kind: body, shape: box, center: [0, 0, 3], half_extents: [2, 1, 0.4]}\n");
+        "  - {name: body, kind: body, shape: box, center: [0, 0, 3 m], half_extents: [2 m, 1 m,"
+        " 0.4 m]}\n");
     char text[512];
     snprintf(text, sizeof text, "type: dolly\nvehicle: %s\nlaunch: {speed: 30 mph}\n", vehicle);
     char err[512] = "";

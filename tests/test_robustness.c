@@ -330,6 +330,8 @@ static void test_uncertainty_block_mistakes_name_the_file_and_key(void **state)
     const struct { const char *block, *says; } cases[] = {
         {"uncertainty:\n  launch.speed: 1 kg\n", "launch.speed"},
         {"uncertainty:\n  launch.speed: wide\n", "expected a positive quantity (0.5 mph) or share"},
+        {"uncertainty:\n  launch.speed: 0.5\n", "+-'0.5' has no unit, expected a speed"},
+        {"uncertainty:\n  vehicle.contact.roof.duration: 0.01\n", "has no unit, expected a time"},
         {"uncertainty:\n  vehicle.nothing_here: 10 %\n", "no value to vary around"},
         {"uncertainty:\n  vehicle.contact.roof.crush_depth: 10 %\n", "no range"},
         {"uncertainty: 5\n", "expected a map"},

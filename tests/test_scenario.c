@@ -376,9 +376,11 @@ static const char *const l_shaped_vehicle =
     "    kind: body\n"
     "    shape: hull\n"
     "    center: [-1 m, 0 m, -1 m]\n"
-    "    vertices: [[0, -0.8, 0], [2, -0.8, 0], [2, -0.8, 1], [1, -0.8, 1], [1, -0.8, 2],\n"
-    "               [0, -0.8, 2], [0, 0.8, 0], [2, 0.8, 0], [2, 0.8, 1], [1, 0.8, 1],\n"
-    "               [1, 0.8, 2], [0, 0.8, 2]]\n";
+    "    vertices: [[0, -0.8 m, 0], [2 m, -0.8 m, 0], [2 m, -0.8 m, 1 m], [1 m, -0.8 m, 1 m],"
+    " [1 m, -0.8 m, 2 m],\n"
+    "               [0, -0.8 m, 2 m], [0, 0.8 m, 0], [2 m, 0.8 m, 0], [2 m, 0.8 m, 1 m], [1 m,"
+    " 0.8 m, 1 m],\n"
+    "               [1 m, 0.8 m, 2 m], [0, 0.8 m, 2 m]]\n";
 
 static void test_non_convex_hull_part_is_refused(void **state)
 {
@@ -408,8 +410,8 @@ static void test_convex_hull_part_is_accepted(void **state)
         "    kind: body\n"
         "    shape: hull\n"
         "    center: [-1 m, 0 m, -1 m]\n"
-        "    vertices: [[0, -0.8, 0], [2, -0.8, 0], [2, -0.8, 2], [0, -0.8, 2],\n"
-        "               [0, 0.8, 0], [2, 0.8, 0], [2, 0.8, 2], [0, 0.8, 2]]\n");
+        "    vertices: [[0, -0.8 m, 0], [2 m, -0.8 m, 0], [2 m, -0.8 m, 2 m], [0, -0.8 m, 2 m],\n"
+        "               [0, 0.8 m, 0], [2 m, 0.8 m, 0], [2 m, 0.8 m, 2 m], [0, 0.8 m, 2 m]]\n");
     (void)vehicle;
     const char *path = write_temp_file(*state, "box-block-scenario.yaml",
                                        "type: dolly\n"

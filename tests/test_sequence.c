@@ -346,7 +346,7 @@ static void drop_to_rest(double roll_deg, rs_rest_orientation expected)
     char text[512];
     snprintf(text, sizeof text,
              "type: initial\nvehicle: " FORD_SUV "\n"
-             "initial: {position: [0, 0, %.6f], roll: %g deg, velocity: [1 m/s, 0, 0]}\n"
+             "initial: {position: [0, 0, %.6f m], roll: %g deg, velocity: [1 m/s, 0, 0]}\n"
              "settings: {max_time: 20 s}\n", z, roll_deg);
     const char *pose = text;
     rs_scenario *sc = scenario_ok(text);
@@ -446,7 +446,7 @@ static void test_impulse_profiles_and_crush(void **state)
         char text[512];
         snprintf(text, sizeof text,
                  "type: initial\nvehicle: " FORD_SUV "\n"
-                 "initial: {position: [0, 0, %.6f], velocity: [0, 0, -1.6 m/s]}\n"
+                 "initial: {position: [0, 0, %.6f m], velocity: [0, 0, -1.6 m/s]}\n"
                  "settings: {impulse: %s, max_time: 2 s}\n", z, profiles[k]);
         rs_scenario *sc = scenario_ok(text);
         rs_run run = {.record_trajectory = true};
@@ -610,7 +610,7 @@ static void test_bottoming_arrest_keeps_the_impulse(void **state)
         char text[640];
         snprintf(text, sizeof text,
                  "type: initial\nvehicle: " FORD_SUV "\n"
-                 "initial: {position: [0, 0, %.6f], velocity: [0, 0, -1.6 m/s]}\n"
+                 "initial: {position: [0, 0, %.6f m], velocity: [0, 0, -1.6 m/s]}\n"
                  "settings: {bottoming: %s, max_time: 2 s}\n", z, rules[k]);
         const char *sets[] = {"vehicle.contact.wheel.crush_depth=0.03m"};
         char err[512];

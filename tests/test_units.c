@@ -167,17 +167,45 @@ static void test_requested_dimension_wins(void **state)
     assert_close(parse_ok("2 g", RS_DIM_ACCELERATION), 19.6133, 1e-12);
 }
 
-static void test_bare_number_is_si(void **state)
+static void test_numbers(void **state)
 {
     (void)state;
-    assert_close(parse_ok("13.5", RS_DIM_SPEED), 13.5, 1e-15);
-    assert_close(parse_ok("1e-3", RS_DIM_LENGTH), 0.001, 1e-15);
+    assert_close(parse_ok("13.5 m/s", RS_DIM_SPEED), 13.5, 1e-15);
+    assert_close(parse_ok("1e-3m", RS_DIM_LENGTH), 0.001, 1e-15);
     assert_close(parse_ok("2.5E2mm", RS_DIM_LENGTH), 0.25, 1e-15);
     assert_close(parse_ok("1e-3 m", RS_DIM_LENGTH), 0.001, 1e-15);
-    assert_close(parse_ok("-2.5", RS_DIM_ANGLE), -2.5, 1e-15);
+    assert_close(parse_ok("-2.5 rad", RS_DIM_ANGLE), -2.5, 1e-15);
     assert_close(parse_ok("+3 ft", RS_DIM_LENGTH), 0.9144, 1e-15);
     assert_close(parse_ok("-0.75", RS_DIM_NONE), -0.75, 1e-15);
     assert_close(parse_ok("0", RS_DIM_FORCE), 0.0, 1e-15);
+}
+
+/* A dimensional number must say its unit ('30' is not 30 mph); a zero may stand bare, and a
+ * dimensionless value is always bare. */
+static void test_units_required(void **state)
+{
+    (void)state;
+    char err[256];
+    parse_fails("30", RS_DIM_SPEED, err, sizeof err);
+    assert_string_equal(err, "'30' has no unit, expected a speed (m/s, km/h, kph, mph, ft/s)");
+    parse_fails("4494", RS_DIM_FORCE, err, sizeof err);
+    assert_contains(err, "has no unit");
+    assert_contains(err, "N, kN, lbf, lb");
+    parse_fails(" 100.2 ", RS_DIM_ANGLE, err, sizeof err);
+    assert_contains(err, "has no unit");
+    assert_contains(err, "rad, deg");
+    parse_fails("-1e-3", RS_DIM_TIME, err, sizeof err);
+    assert_contains(err, "has no unit");
+    for (int d = RS_DIM_NONE; d < RS_DIM_COUNT; d++) {
+        assert_close(parse_ok("0", (rs_dimension)d), 0.0, 0.0);
+        assert_close(parse_ok(" -0.0 ", (rs_dimension)d), 0.0, 0.0);
+        assert_close(parse_ok("0e5", (rs_dimension)d), 0.0, 0.0);
+    }
+    assert_close(parse_ok("30", RS_DIM_NONE), 30.0, 1e-15);
+    assert_close(parse_ok("-0.75", RS_DIM_NONE), -0.75, 1e-15);
+    /* The number is checked before the unit is asked for. */
+    parse_fails("nan", RS_DIM_SPEED, err, sizeof err);
+    assert_contains(err, "finite");
 }
 
 static void test_whitespace(void **state)
@@ -187,7 +215,8 @@ static void test_whitespace(void **state)
     assert_close(parse_ok("\t29.5\tmph\n", RS_DIM_SPEED), 13.18768, 1e-12);
     assert_close(parse_ok("29.5     mph", RS_DIM_SPEED), 13.18768, 1e-12);
     assert_close(parse_ok(" 2.12 ft ", RS_DIM_LENGTH), 0.646176, 1e-12);
-    assert_close(parse_ok("  7  ", RS_DIM_TIME), 7.0, 1e-15);
+    assert_close(parse_ok("  7 s ", RS_DIM_TIME), 7.0, 1e-15);
+    assert_close(parse_ok("  0  ", RS_DIM_TIME), 0.0, 1e-15);
 }
 
 static void test_rejects_unknown_unit(void **state)
@@ -366,23 +395,32 @@ static void test_ranges(void **state)
     range_ok("88:109deg", RS_DIM_ANGLE, 88.0 * deg, 109.0 * deg);
     range_ok("88deg:109deg", RS_DIM_ANGLE, 88.0 * deg, 109.0 * deg);
     range_ok("-1:1", RS_DIM_NONE, -1.0, 1.0);
-    range_ok("-1:1", RS_DIM_LENGTH, -1.0, 1.0);
+    range_ok("-1:1 m", RS_DIM_LENGTH, -1.0, 1.0);
+    range_ok("1:2 m", RS_DIM_LENGTH, 1.0, 2.0);
+    range_ok("0:0", RS_DIM_LENGTH, 0.0, 0.0);   /* zeros may stand bare */
+    range_ok("0:2 s", RS_DIM_TIME, 0.0, 2.0);
     range_ok("36.3in:37.9in", RS_DIM_LENGTH, 36.3 * 0.0254, 37.9 * 0.0254);
     range_ok("50cm:1m", RS_DIM_LENGTH, 0.5, 1.0);
     range_ok(" 1 : 2 ft ", RS_DIM_LENGTH, 0.3048, 0.6096);
     range_ok("20:35 mph", RS_DIM_SPEED, 20.0 * 0.44704, 35.0 * 0.44704);
-    range_ok("2:2", RS_DIM_TIME, 2.0, 2.0);
+    range_ok("2:2s", RS_DIM_TIME, 2.0, 2.0);
     range_ok("1ft:2", RS_DIM_LENGTH, 0.3048, 0.6096);   /* a bare HI takes LO's unit */
     range_ok("88deg:109", RS_DIM_ANGLE, 88.0 * PI / 180.0, 109.0 * PI / 180.0);
-    range_ok("1e-3:2e-3", RS_DIM_TIME, 0.001, 0.002);
+    range_ok("1e-3:2e-3 s", RS_DIM_TIME, 0.001, 0.002);
+    range_ok("1:2", RS_DIM_NONE, 1.0, 2.0);
 }
 
 static void test_ranges_rejected(void **state)
 {
     (void)state;
     char err[256];
-    range_fails("5:1", RS_DIM_LENGTH, err, sizeof err);
-    assert_string_equal(err, "range '5:1' has LO > HI");
+    range_fails("1:2", RS_DIM_LENGTH, err, sizeof err);
+    assert_string_equal(err, "range '1:2' has no unit, expected a length (m, cm, mm, km, in, ft)");
+    range_fails("0:30", RS_DIM_SPEED, err, sizeof err);
+    assert_contains(err, "has no unit");
+    assert_contains(err, "mph");
+    range_fails("5:1 m", RS_DIM_LENGTH, err, sizeof err);
+    assert_string_equal(err, "range '5:1 m' has LO > HI");
     range_fails("1m:50cm", RS_DIM_LENGTH, err, sizeof err);
     assert_contains(err, "LO > HI");
     range_fails("5", RS_DIM_LENGTH, err, sizeof err);
@@ -511,7 +549,8 @@ int main(void)
         cmocka_unit_test(test_round_trip_every_unit),
         cmocka_unit_test(test_known_conversions),
         cmocka_unit_test(test_requested_dimension_wins),
-        cmocka_unit_test(test_bare_number_is_si),
+        cmocka_unit_test(test_numbers),
+        cmocka_unit_test(test_units_required),
         cmocka_unit_test(test_whitespace),
         cmocka_unit_test(test_rejects_unknown_unit),
         cmocka_unit_test(test_units_are_case_sensitive),

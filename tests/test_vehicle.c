@@ -1120,7 +1120,7 @@ static void test_yaml_inside_scenario(void **state)
     assert_int_equal(rs_config_parse("scenario.yaml", text, &config, err, sizeof err), 0);
     assert_int_equal(rs_config_set(config, "vehicle.parts.roof.restitution=0.1", err, sizeof err),
                      0);
-    assert_int_equal(rs_config_set(config, "vehicle.template.track=1.5", err, sizeof err), 0);
+    assert_int_equal(rs_config_set(config, "vehicle.template.track=1.5 m", err, sizeof err), 0);
     rs_config_reader reader;
     memset(&reader, 0, sizeof reader);
     reader.config = config;
@@ -1218,17 +1218,17 @@ static void test_yaml_errors(void **state)
     read_fails(substitute(text, sizeof text, k_template_vehicle, "mass: 2000 kg\n", ""), NULL,
                "missing key 'mass' (or 'weight'", NULL);
     /* A tensor that is not positive definite. */
-    read_fails("name: x\nmass: 1000\ninertia: {ixx: 500, iyy: 2000, izz: 2200, ixz: 1200}\n"
-               "cg_height: 0.5\nparts: [{name: b, kind: body, shape: box, center: [0, 0, 0],"
-               " half_extents: [2, 0.8, 0.4]}]\n",
+    read_fails("name: x\nmass: 1000 kg\ninertia: {ixx: 500, iyy: 2000, izz: 2200, ixz: 1200}\n"
+               "cg_height: 0.5 m\nparts: [{name: b, kind: body, shape: box, center: [0, 0, 0],"
+               " half_extents: [2 m, 0.8 m, 0.4 m]}]\n",
                NULL, "test.yaml:3: inertia", "positive definite");
     /* A parts list with a template; a map of overrides without one. */
     snprintf(text, sizeof text, "%sparts: [{name: b}]\n", k_template_vehicle);
     read_fails(text, NULL, "parts", "map from part name");
-    read_fails("name: x\nmass: 1000\ngyration: {roll: 0.6, pitch: 1.3, yaw: 1.3}\n"
+    read_fails("name: x\nmass: 1000 kg\ngyration: {roll: 0.6 m, pitch: 1.3 m, yaw: 1.3 m}\n"
                "parts: {roof: {restitution: 0.1}}\n",
                NULL, "parts", "list of parts");
-    read_fails("name: x\nmass: 1000\ngyration: {roll: 0.6, pitch: 1.3, yaw: 1.3}\n", NULL,
+    read_fails("name: x\nmass: 1000 kg\ngyration: {roll: 0.6 m, pitch: 1.3 m, yaw: 1.3 m}\n", NULL,
                "template", "parts");
     /* Not a map at all; empty. */
     read_fails("- 1\n- 2\n", NULL, "map", NULL);
@@ -1241,17 +1241,18 @@ static const char k_explicit_vehicle[] =
     "contact: {wheel: {restitution: 0.3}}\n"
     "parts:\n"
     "  - {name: body, kind: body, shape: box, center: [0, 0, 0.1 m],"
-    " half_extents: [2.2, 0.85, 0.35]}\n"
-    "  - {name: lf, kind: wheel, shape: cylinder, center: [1.3, 0.75, -0.25], radius: 12 in,"
-    " half_width: 0.1, friction: 0.5}\n"
-    "  - {name: rf, kind: wheel, shape: cylinder, center: [1.3, -0.75, -0.25], radius: 12 in,"
-    " half_width: 0.1}\n"
+    " half_extents: [2.2 m, 0.85 m, 0.35 m]}\n"
+    "  - {name: lf, kind: wheel, shape: cylinder, center: [1.3 m, 0.75 m, -0.25 m], radius: 12 in,"
+    " half_width: 0.1 m, friction: 0.5}\n"
+    "  - {name: rf, kind: wheel, shape: cylinder, center: [1.3 m, -0.75 m, -0.25 m], radius: 12 in,"
+    " half_width: 0.1 m}\n"
     "  - name: cabin\n"   /* line 9 */
     "    kind: greenhouse\n"
     "    shape: hull\n"
-    "    center: [-0.2, 0, 0.45]\n"
-    "    vertices: [[1, 0.8, 0], [1, -0.8, 0], [-1, 0.8, 0], [-1, -0.8, 0],\n"
-    "               [0.5, 0.6, 0.5], [0.5, -0.6, 0.5], [-0.8, 0.6, 0.5], [-0.8, -0.6, 0.5]]\n"
+    "    center: [-0.2 m, 0, 0.45 m]\n"
+    "    vertices: [[1 m, 0.8 m, 0], [1 m, -0.8 m, 0], [-1 m, 0.8 m, 0], [-1 m, -0.8 m, 0],\n"
+    "               [0.5 m, 0.6 m, 0.5 m], [0.5 m, -0.6 m, 0.5 m], [-0.8 m, 0.6 m, 0.5 m],"
+    "               [-0.8 m, -0.6 m, 0.5 m]]\n"
     "    restitution: 0.05\n";
 
 static void test_yaml_explicit_parts(void **state)
@@ -1285,8 +1286,8 @@ static void test_yaml_explicit_parts(void **state)
     read_fails(text, NULL, "unknown key 'cg_behind_front_axle'", NULL);
     /* A box given a radius instead of half extents. */
     snprintf(text, sizeof text, "%s", k_explicit_vehicle);
-    memcpy(strstr(text, "half_extents: [2.2, 0.85, 0.35]}"), "radius: 2.2}                    ",
-           32);
+    memcpy(strstr(text, "half_extents: [2.2 m, 0.85 m, 0.35 m]}"),
+           "radius: 2.2 m}                        ", 38);
     read_fails(text, NULL, "half_extents", NULL);
 }
 
@@ -1296,13 +1297,13 @@ static void test_yaml_explicit_errors(void **state)
     char text[2048];
     /* A non-convex hull: pull a top vertex inside, the error at the part's line. */
     snprintf(text, sizeof text, "%s", k_explicit_vehicle);
-    memcpy(strstr(text, "[0.5, 0.6, 0.5]"), "[0.0, 0.0, 0.1]", 15);
+    memcpy(strstr(text, "[0.5 m, 0.6 m, 0.5 m]"), "[0.0 m, 0.0 m, 0.1 m]", 21);
     read_fails(text, NULL, "test.yaml:9: parts.3", "'cabin'");
     read_fails(text, NULL, "convex", NULL);
     /* Coplanar. */
     snprintf(text, sizeof text, "%s", k_explicit_vehicle);
-    for (char *p = strstr(text, "vertices"); (p = strstr(p, ", 0.5]")) != NULL;)
-        memcpy(p, ", 0.0]", 6);
+    for (char *p = strstr(text, "vertices"); (p = strstr(p, ", 0.5 m]")) != NULL;)
+        memcpy(p, ", 0.0 m]", 8);
     read_fails(text, NULL, "cabin", "coplanar");
     /* Duplicate names. */
     snprintf(text, sizeof text, "%s", k_explicit_vehicle);
@@ -1316,10 +1317,10 @@ static void test_yaml_explicit_errors(void **state)
     memcpy(strstr(text, "kind: body"), "kind: bdy ", 10);
     read_fails(text, NULL, "parts.0.kind", "greenhouse");
     snprintf(text, sizeof text, "%s", k_explicit_vehicle);
-    memcpy(strstr(text, "[2.2, 0.85, 0.35]"), "[2.2, 0.85]      ", 17);
+    memcpy(strstr(text, "[2.2 m, 0.85 m, 0.35 m]"), "[2.2 m, 0.85 m]        ", 23);
     read_fails(text, NULL, "parts.0.half_extents", "[x, y, z]");
     snprintf(text, sizeof text, "%s", k_explicit_vehicle);
-    memcpy(strstr(text, "[2.2, 0.85, 0.35]"), "[2.2, -0.8, 0.35]", 17);
+    memcpy(strstr(text, "[2.2 m, 0.85 m, 0.35 m]"), "[2.2 m, -0.8 m, 0.35 m]", 23);
     read_fails(text, NULL, "parts.0.half_extents.1", "> 0");
     snprintf(text, sizeof text, "%s", k_explicit_vehicle);
     memcpy(strstr(text, "radius: 12 in"), "radius: -1 in", 13);

@@ -254,7 +254,7 @@ static void test_tabs_and_bracketed_units(void **state)
      * out 1000 times smaller, which shows the row is obeyed. */
     const char *path = write_video_csv(*state, "tabs.csv", &k_tabs);
     cli_run run = run_cli((const char *const[]){"analyze", path, "--fps", "30", "--impact",
-                                                "0.5:0.6", "--json", NULL});
+                                                "0.5:0.6 s", "--json", NULL});
     if (run.status != RS_EXIT_OK) fail_msg("status %d: %s", run.status, run.err);
     cJSON *json = cJSON_Parse(run.out);
     assert_non_null(json);

@@ -53,8 +53,8 @@ static void print_usage(FILE *out)
         fprintf(out, "  %-12s %s\n", subcommands[i].name, subcommands[i].summary);
     fprintf(out, "  %-12s %s\n", "help", "this text, or 'rollsim help COMMAND' for one command");
     fprintf(out,
-            "\nEvery quantity may carry a unit (29.5mph, \"37.6 in\", -62deg/s, 4494lb, 225ms);\n"
-            "a bare number is SI. Output is SI unless --units us.\n");
+            "\nEvery dimensional quantity must carry a unit (29.5mph, \"37.6 in\", -62deg/s, 4494lb,\n"
+            "225ms); only a zero may stand bare. Output is SI unless --units us.\n");
 }
 
 void rs_print_examples(FILE *out, const char *const *lines)

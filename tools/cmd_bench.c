@@ -41,7 +41,7 @@ void rs_help_bench(FILE *out)
     rs_print_option_help(&set, out);
     static const char *const examples[] = {
         "rollsim bench --runs 20",
-        "rollsim bench configs/scenarios/j2114-ford-suv.yaml --seconds 1 --set launch.speed=28mph",
+        "rollsim bench configs/scenarios/j2114-ford-suv.yaml --seconds 1s --set launch.speed=28mph",
         NULL};
     rs_print_examples(out, examples);
 }

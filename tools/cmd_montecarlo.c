@@ -82,17 +82,20 @@ static double in_unit(const mc_inputs *in, int k, double si)
     return si / in->scale[k];
 }
 
-/* The unit of a distribution's first parameter, as typed: "normal(4494lb, 50lb)" gives "lb". */
+/* The unit of a distribution's first parameter that has one, as typed: "normal(4494lb, 50lb)"
+ * gives "lb", "uniform(0, 2m/s)" (a bare zero) "m/s". */
 static void typed_unit(const char *dist, char *unit, size_t size)
 {
-    const char *open = strchr(dist, '(');
+    const char *p = strchr(dist, '(');
     unit[0] = '\0';
-    if (!open) return;
-    char *end;
-    strtod(open + 1, &end);
-    while (*end == ' ') end++;
-    size_t n = strcspn(end, ",) ");
-    if (n < size) snprintf(unit, size, "%.*s", (int)n, end);
+    while (p && !unit[0]) {
+        char *end;
+        strtod(p + 1, &end);
+        while (*end == ' ') end++;
+        size_t n = strcspn(end, ",) ");
+        if (n < size) snprintf(unit, size, "%.*s", (int)n, end);
+        p = strchr(end, ',');
+    }
 }
 
 static int mc_job(const void *data, long index, rs_batch_assignments *out)

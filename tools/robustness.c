@@ -182,6 +182,13 @@ static double unit_scale(const char *unit, int dim)
     return scale;
 }
 
+/* The SI unit of dim: the first its list names ("m/s" of "m/s, km/h, ..."). */
+static void si_symbol(rs_dimension dim, char *unit, size_t size)
+{
+    const char *units = rs_dimension_units(dim);
+    snprintf(unit, size, "%.*s", (int)strcspn(units, ","), units);
+}
+
 /* The input of key varied by spread ("0.5 mph", "10 %") around the run's value n. */
 static int make_input(const char *where, const char *key, const char *spread,
                       const nominal_value *n, rs_neighbour_input *in, char *err, size_t errlen)
@@ -198,8 +205,18 @@ static int make_input(const char *where, const char *key, const char *spread,
     if (split_quantity(spread, &amount, unit, sizeof unit) != 0 || !(amount > 0.0))
         return rs_error(err, errlen, "%s: %s: '%s' is not a half-range: expected a positive "
                         "quantity (0.5 mph) or share (10 %%)", where, key, spread);
+    bool dimensional = n->unit[0] || (n->dimension_known && n->dimension != RS_DIM_NONE);
     if (strcmp(unit, "%") == 0) {
         in->half_width = amount / 100.0 * fabs(n->number);
+    } else if (!unit[0] && dimensional) {
+        int dim = n->dimension_known ? (int)n->dimension : common_dimension(n->unit, "", n);
+        if (dim <= RS_DIM_NONE)
+            return rs_error(err, errlen, "%s: %s: +-'%s' has no unit, expected one of %s's",
+                            where, key, spread, n->unit);
+        rs_dimension d = (rs_dimension)dim;
+        return rs_error(err, errlen, "%s: %s: +-'%s' has no unit, expected %s %s (%s)", where,
+                        key, spread, rs_dimension_article(d), rs_dimension_name(d),
+                        rs_dimension_units(d));
     } else {
         int dim = common_dimension(n->unit, unit, n);
         if (dim < 0)
@@ -215,6 +232,8 @@ static int make_input(const char *where, const char *key, const char *spread,
             in->half_width = amount * unit_scale(unit, dim) / unit_scale(n->unit, dim);
         }
     }
+    if (!in->unit[0] && n->dimension_known && n->dimension != RS_DIM_NONE)
+        si_symbol(n->dimension, in->unit, sizeof in->unit);   /* an SI default, handed on in SI */
     if (!(in->half_width > 0.0) || !isfinite(in->half_width))
         return rs_error(err, errlen, "%s: %s: +-%s of %g is no range: give a quantity",
                         where, key, spread, n->number);

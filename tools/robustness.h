@@ -5,7 +5,7 @@
  * scenario's own `uncertainty:` block (docs/batch.md, "Robustness of one run"):
  *
  *   uncertainty:                             # each a path of --set and its half-range
- *     launch.speed: 0.5 mph                  #   +- a quantity (a bare number is SI)
+ *     launch.speed: 0.5 mph                  #   +- a quantity, with its unit
  *     vehicle.contact.roof.friction: 10 %    #   or +- a share of the run's own value
  *
  * Neighbour i's value of input k is uniform over [nominal - h, nominal + h], drawn by
@@ -34,7 +34,7 @@
 /* One varied setting. */
 typedef struct rs_neighbour_input {
     char key[96];                /* the --set path: "launch.speed" */
-    char unit[16];               /* the unit its values are handed on in; "": a bare number (SI) */
+    char unit[16];               /* the unit its values are handed on in; "": dimensionless */
     double nominal;              /* the run's own value, in unit */
     double half_width;           /* in unit, > 0 */
     char spread[32];             /* as stated: "0.5 mph", "10 %" */

@@ -1,6 +1,7 @@
 #include "tools/vary.h"
 
 #include <ctype.h>
+#include <stdbool.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -76,6 +77,7 @@ static int parse_list(rs_vary *v, const char *values, char *err, size_t errlen)
     v->values = malloc((size_t)n * sizeof *v->values);
     if (!v->values) return rs_error(err, errlen, "out of memory");
     const char *start = values;
+    bool bare = false;   /* a bare non-zero value (a bare zero is 0 in any unit) */
     for (int i = 0; i < n; i++) {
         const char *comma = strchr(start, ',');
         const char *end = comma ? comma : start + strlen(start);
@@ -83,10 +85,14 @@ static int parse_list(rs_vary *v, const char *values, char *err, size_t errlen)
         if (split_value(start, end, &v->values[i], unit, sizeof unit) != 0)
             return rs_error(err, errlen, "--vary %s: value %d '%.*s' is not a number with an "
                             "optional unit", v->key, i + 1, (int)(end - start), start);
-        if (i == 0) snprintf(v->unit, sizeof v->unit, "%s", unit);
+        if (!unit[0]) bare |= v->values[i] != 0.0;
+        else if (!v->unit[0]) snprintf(v->unit, sizeof v->unit, "%s", unit);
         else if (strcmp(unit, v->unit) != 0)
             return rs_error(err, errlen, "--vary %s: values in different units ('%s', '%s'): "
                             "give all in one", v->key, v->unit, unit);
+        if (bare && v->unit[0])
+            return rs_error(err, errlen, "--vary %s: values with and without a unit (%s): give "
+                            "all in one (a zero may stand bare)", v->key, v->unit);
         v->count = i + 1;
         start = end + 1;
     }

@@ -283,6 +283,15 @@ static int parse_span(const char *s, const char *end, rs_dimension dim, parsed *
     return 0;
 }
 
+/* A dimensional number must say its unit ('30' is not 30 mph); a zero may stand bare. */
+static int require_unit(const char *s, const char *end, rs_dimension dim, const parsed *p,
+                        char *err, size_t errlen)
+{
+    if (dim == RS_DIM_NONE || p->u != NULL || p->number == 0.0)
+        return 0;
+    return quantity_error(s, end, dim, "has no unit", err, errlen);
+}
+
 /* number * scale, refused if it overflows. */
 static int scale_value(const char *text, double number, double scale, double *si, char *err,
                        size_t errlen)
@@ -326,7 +335,9 @@ int rs_parse_quantity(const char *text, rs_dimension dim, double *value_si, char
     parsed p;
     double v;
 
-    if (check_dim(dim, err, errlen) != 0 || parse_span(s, s + strlen(s), dim, &p, err, errlen) != 0)
+    const char *end = s + strlen(s);
+    if (check_dim(dim, err, errlen) != 0 || parse_span(s, end, dim, &p, err, errlen) != 0 ||
+        require_unit(s, end, dim, &p, err, errlen) != 0)
         return -1;
     if (scale_value(s, p.number, p.u != NULL ? p.u->si_per_unit : 1.0, &v, err, errlen) != 0)
         return -1;
@@ -363,6 +374,13 @@ int rs_parse_range(const char *text, rs_dimension dim, double *lo, double *hi, c
     if (parse_range_side(s, s, colon, dim, &plo, err, errlen) != 0 ||
         parse_range_side(s, colon + 1, s + strlen(s), dim, &phi, err, errlen) != 0)
         return -1;
+    if (dim != RS_DIM_NONE && plo.u == NULL && phi.u == NULL &&
+        !(plo.number == 0.0 && phi.number == 0.0)) {
+        char expected[128];
+        describe_expected(dim, expected, sizeof expected);
+        rs_error(err, errlen, "range '%s' has no unit, expected %s", s, expected);
+        return -1;
+    }
     /* A bare side takes the other side's unit: "88:109deg" and "88deg:109" are both degrees. */
     const unit *shared = phi.u != NULL ? phi.u : plo.u;
     double hi_scale = phi.u != NULL ? phi.u->si_per_unit : (shared ? shared->si_per_unit : 1.0);

@@ -1,9 +1,11 @@
 /* Units: every quantity a user types may carry a unit; inside rollsim everything is SI.
  *
  * Conversion happens only here, where text comes in (configs, options) or goes out (tables,
- * CSV headers). A bare number is taken as SI. Functions that can fail on user input return 0 on
- * success and -1 on failure, and then write a one-line message into err (never NULL-terminated
- * past errlen) that quotes the text and says what was expected. */
+ * CSV headers). A dimensional number must carry its unit ('30' for a speed is an error naming the
+ * units accepted); only a zero may stand bare, and dimensionless values are always bare.
+ * Functions that can fail on user input return 0 on success and -1 on failure, and then write a
+ * one-line message into err (never NULL-terminated past errlen) that quotes the text and says
+ * what was expected. */
 #ifndef ROLLSIM_SIM_BASE_UNITS_H
 #define ROLLSIM_SIM_BASE_UNITS_H
 
@@ -37,14 +39,16 @@ const char *rs_dimension_article(rs_dimension dim);
 /* The units accepted for a dimension, for messages: "m/s, km/h, kph, mph, ft/s". */
 const char *rs_dimension_units(rs_dimension dim);
 
-/* Parses "29.5mph", "29.5 mph", "-62deg/s", "4494lb", "1e-3", " 2.12 ft " into SI.
- * Rejects: empty text, no number, NaN or infinity, trailing junk, an unknown unit, a unit of
+/* Parses "29.5mph", "29.5 mph", "-62deg/s", "4494lb", "1e-3 s", " 2.12 ft ", "0" into SI.
+ * Rejects: empty text, no number, NaN or infinity, trailing junk, a non-zero dimensional number
+ * without a unit ("'30' has no unit, expected a speed (...)"), an unknown unit, a unit of
  * another dimension ("'3 ft' is a length, expected a speed (m/s, km/h, kph, mph, ft/s)"). */
 int rs_parse_quantity(const char *text, rs_dimension dim, double *value_si,
                       char *err, size_t errlen);
 
 /* Parses a range "LO:HI" with units: "88:109deg" (a bare side takes the other side's unit),
- * "36.3in:37.9in", "-1:1". LO > HI is an error. */
+ * "36.3in:37.9in", "-1:1" (dimensionless only). Neither side with a unit is an error for a
+ * dimensional range unless both sides are zero. LO > HI is an error. */
 int rs_parse_range(const char *text, rs_dimension dim, double *lo, double *hi,
                    char *err, size_t errlen);
 
