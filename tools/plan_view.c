@@ -33,65 +33,17 @@ typedef struct plan_pose {
 static double page_x(const plan_frame *f, double x) { return PLAN_MARGIN + (x - f->x0) * f->scale; }
 static double page_y(const plan_frame *f, double y) { return PLAN_MARGIN + (f->y1 - y) * f->scale; }
 
-/* World from vehicle for a sample (the quaternion, else z-y-x Euler angles). */
-static void world_from_vehicle(const rs_plot_sample *s, double R[9])
-{
-    if (s->has_orientation) {
-        double w = s->orientation[0], x = s->orientation[1], y = s->orientation[2];
-        double z = s->orientation[3];
-        double m[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
-                       2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                       2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
-        memcpy(R, m, sizeof m);
-        return;
-    }
-    double cr = cos(s->roll), sr = sin(s->roll), cp = cos(s->pitch), sp = sin(s->pitch);
-    double cy = cos(s->yaw), sy = sin(s->yaw);
-    double m[9] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-                   sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-                   -sp,     cp * sr,                cp * cr};
-    memcpy(R, m, sizeof m);
-}
-
-static double turn(const double *o, const double *a, const double *b)
-{
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-}
-
-static int by_x_then_y(const void *a, const void *b)
-{
-    const double *p = a, *q = b;
-    if (p[0] != q[0]) return p[0] < q[0] ? -1 : 1;
-    return (p[1] > q[1]) - (p[1] < q[1]);
-}
-
-/* The convex hull of n points (monotone chain) into hull (room for n + 1); its size. */
-static int plan_hull(double (*pts)[2], int n, double (*hull)[2])
-{
-    qsort(pts, (size_t)n, sizeof *pts, by_x_then_y);
-    int k = 0;
-    for (int i = 0; i < n; i++) {
-        while (k >= 2 && turn(hull[k - 2], hull[k - 1], pts[i]) <= 0) k--;
-        memcpy(hull[k++], pts[i], sizeof *hull);
-    }
-    for (int i = n - 2, lower = k + 1; i >= 0; i--) {
-        while (k >= lower && turn(hull[k - 2], hull[k - 1], pts[i]) <= 0) k--;
-        memcpy(hull[k++], pts[i], sizeof *hull);
-    }
-    return k > 1 ? k - 1 : k;
-}
-
 /* A part's footprint seen from above in a pose: the hull of its outline points' (x, y). */
 static int part_footprint(const rs_part *part, const rs_plot_sample *s, double (*hull)[2])
 {
     double points[PLAN_MAX_OUTLINE][3], R[9], flat[PLAN_MAX_OUTLINE][2];
     int n = rs_part_points(part, points, PLAN_MAX_OUTLINE);
-    world_from_vehicle(s, R);
+    rs_plot_world_from_vehicle(s, R);
     for (int i = 0; i < n; i++)
         for (int r = 0; r < 2; r++)
             flat[i][r] = s->position[r] + R[3 * r] * points[i][0] + R[3 * r + 1] * points[i][1] +
                          R[3 * r + 2] * points[i][2];
-    return plan_hull(flat, n, hull);
+    return rs_plot_convex_hull(flat, n, hull);
 }
 
 static int nearest_sample_at(const rs_plot_run *run, double time)
@@ -259,7 +211,7 @@ static void draw_ground_piece(FILE *out, const plan_frame *f, const rs_ground_pi
             pts[n++][1] = p->vertices[i][1];
         }
     }
-    int m = plan_hull(pts, n, hull);
+    int m = rs_plot_convex_hull(pts, n, hull);
     draw_polygon(out, f, (const double(*)[2])hull, m,
                  "fill:#cdbea0;fill-opacity:0.7;stroke:#6e5a3c;stroke-width:1.5");
     fprintf(out, "<text x=\"%.1f\" y=\"%.1f\" class=\"ground\">", page_x(f, p->bound_center[0]),

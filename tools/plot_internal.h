@@ -92,6 +92,14 @@ typedef struct rs_plot_sample {
     double orientation[4];     /* w, x, y, z: vehicle to world */
 } rs_plot_sample;
 
+/* World from vehicle for a sample: its quaternion when the trajectory has it, else its z-y-x
+ * Euler angles (tools/plot_run.c; the filmstrip and the plan view draw with it). */
+void rs_plot_world_from_vehicle(const rs_plot_sample *s, double R[9]);
+
+/* The convex hull of n 2-D points (monotone chain), counter-clockwise, into hull (room for
+ * n + 1; pts is sorted in place); its size. */
+int rs_plot_convex_hull(double (*pts)[2], int n, double (*hull)[2]);
+
 typedef struct rs_plot_impact {
     double time, roll;
     char part[RS_PART_NAME_MAX];

@@ -330,7 +330,7 @@ typedef struct film {
 } film;
 
 /* World from vehicle: the quaternion when the trajectory has it, else the z-y-x Euler angles. */
-static void rotation(const rs_plot_sample *s, double R[9])
+void rs_plot_world_from_vehicle(const rs_plot_sample *s, double R[9])
 {
     if (s->has_orientation) {
         double w = s->orientation[0], x = s->orientation[1], y = s->orientation[2];
@@ -362,7 +362,7 @@ static int compare_points(const void *a, const void *b)
 }
 
 /* The convex hull of n 2-D points (monotone chain), counter-clockwise, into hull; its size. */
-static int convex_hull(double (*pts)[2], int n, double (*hull)[2])
+int rs_plot_convex_hull(double (*pts)[2], int n, double (*hull)[2])
 {
     qsort(pts, (size_t)n, sizeof *pts, compare_points);
     int k = 0;
@@ -383,7 +383,7 @@ static int part_outline(const film *f, const rs_part *part, const rs_plot_sample
 {
     double points[MAX_OUTLINE][3], R[9], flat[MAX_OUTLINE][2];
     int n = rs_part_points(part, points, MAX_OUTLINE);
-    rotation(s, R);
+    rs_plot_world_from_vehicle(s, R);
     for (int i = 0; i < n; i++) {
         double w[3];
         for (int r = 0; r < 3; r++)
@@ -392,7 +392,7 @@ static int part_outline(const film *f, const rs_part *part, const rs_plot_sample
         flat[i][0] = w[0] * f->t0[0] + w[1] * f->t0[1];
         flat[i][1] = w[2];
     }
-    return convex_hull(flat, n, hull);
+    return rs_plot_convex_hull(flat, n, hull);
 }
 
 static double cg_across(const film *f, const rs_plot_sample *s)
@@ -551,7 +551,7 @@ static void draw_ground(const film *f, const rs_plot_sample *s, double lo, doubl
         if (dmax < depth - reach || dmin > depth + reach) continue;
         double hull[RS_HULL_MAX_VERTICES + 1][2], hx[RS_HULL_MAX_VERTICES + 1];
         double hy[RS_HULL_MAX_VERTICES + 1];
-        int h = convex_hull(flat, m, hull);
+        int h = rs_plot_convex_hull(flat, m, hull);
         for (int i = 0; i < h; i++) {
             hx[i] = hull[i][0];
             hy[i] = hull[i][1];
@@ -606,7 +606,7 @@ static void draw_impulse(const film *f, const rs_plot_impact *m, const rs_plot_s
                          double size)
 {
     double R[9];
-    rotation(s, R);
+    rs_plot_world_from_vehicle(s, R);
     /* The ground direction t = n x l, l the vehicle's x axis in the ground plane (n = z). */
     double lx = R[0], ly = R[3], norm = hypot(lx, ly);
     double along = norm > 1e-9 ? (-ly * f->t0[0] + lx * f->t0[1]) / norm : 1.0;
