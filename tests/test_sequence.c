@@ -428,6 +428,25 @@ static double wheel_depth_at(const rs_scenario *sc, const rs_run *run, double t)
     return depth;
 }
 
+/* The Ford set down flat on its four wheels 0.1 mm above the ground, falling at 1.6 m/s (slow
+ * enough that nothing but the wheels touches), with `settings` (a YAML flow map's inside) and
+ * optional --set assignments. */
+static rs_scenario *flat_landing(const char *settings, const char *const *sets, int n)
+{
+    rs_scenario *probe = scenario_ok("type: initial\nvehicle: " FORD_SUV "\n"
+                                     "initial: {position: [0, 0, 3 m], velocity: [0, 0, 0]}\n");
+    double z = height_above_ground(&probe->vehicle, 0.0, 1e-4);
+    free(probe);
+    char text[640], err[512];
+    snprintf(text, sizeof text,
+             "type: initial\nvehicle: " FORD_SUV "\n"
+             "initial: {position: [0, 0, %.6f m], velocity: [0, 0, -1.6 m/s]}\n"
+             "settings: {%s, max_time: 2 s}\n", z, settings);
+    rs_scenario *sc = scenario_from_text(text, sets, n, err, sizeof err);
+    if (!sc) fail_msg("%s", err);
+    return sc;
+}
+
 /* A flat landing on the four wheels at 1.6 m/s (slow enough that nothing but the wheels touches)
  * is a pure vertical impact (C midway, phi 90 deg):
  * its contact point follows the impulse's profile exactly. With the impulse at a constant rate
@@ -437,18 +456,9 @@ static double wheel_depth_at(const rs_scenario *sc, const rs_run *run, double t)
 static void test_impulse_profiles_and_crush(void **state)
 {
     (void)state;
-    rs_scenario *probe = scenario_ok("type: initial\nvehicle: " FORD_SUV "\n"
-                                     "initial: {position: [0, 0, 3 m], velocity: [0, 0, 0]}\n");
-    double z = height_above_ground(&probe->vehicle, 0.0, 1e-4);
-    free(probe);
-    static const char *const profiles[] = {"spread", "phased"};
+    static const char *const profiles[] = {"impulse: spread", "impulse: phased"};
     for (int k = 0; k < 2; k++) {
-        char text[512];
-        snprintf(text, sizeof text,
-                 "type: initial\nvehicle: " FORD_SUV "\n"
-                 "initial: {position: [0, 0, %.6f m], velocity: [0, 0, -1.6 m/s]}\n"
-                 "settings: {impulse: %s, max_time: 2 s}\n", z, profiles[k]);
-        rs_scenario *sc = scenario_ok(text);
+        rs_scenario *sc = flat_landing(profiles[k], NULL, 0);
         rs_run run = {.record_trajectory = true};
         simulate_ok(sc, &run);
         assert_true(run.impact_count >= 1);
@@ -590,8 +600,6 @@ static void test_bottoming_out_bounds_the_crush(void **state)
     free(without);
 }
 
-/* The elastic limit: with settings.rebound_speed, no impact's contact point leaves faster than
- * it, and an impact that approaches slowly keeps the part's own restitution. */
 /* settings.bottoming: arrest. A flat landing on the four wheels at 1.6 m/s, whose spread impulse
  * would take them 0.12 m into the ground (v dt / (2 (1+e)), above), with a wheel crush depth of
  * 3 cm: arrested, the wheels go no deeper than the crush depth and a flight step's travel
@@ -601,21 +609,10 @@ static void test_bottoming_out_bounds_the_crush(void **state)
 static void test_bottoming_arrest_keeps_the_impulse(void **state)
 {
     (void)state;
-    rs_scenario *probe = scenario_ok("type: initial\nvehicle: " FORD_SUV "\n"
-                                     "initial: {position: [0, 0, 3 m], velocity: [0, 0, 0]}\n");
-    double z = height_above_ground(&probe->vehicle, 0.0, 1e-4);
-    free(probe);
-    static const char *const rules[] = {"arrest", "end"};
+    static const char *const rules[] = {"bottoming: arrest", "bottoming: end"};
     for (int k = 0; k < 2; k++) {
-        char text[640];
-        snprintf(text, sizeof text,
-                 "type: initial\nvehicle: " FORD_SUV "\n"
-                 "initial: {position: [0, 0, %.6f m], velocity: [0, 0, -1.6 m/s]}\n"
-                 "settings: {bottoming: %s, max_time: 2 s}\n", z, rules[k]);
         const char *sets[] = {"vehicle.contact.wheel.crush_depth=0.03m"};
-        char err[512];
-        rs_scenario *sc = scenario_from_text(text, sets, 1, err, sizeof err);
-        if (!sc) fail_msg("%s", err);
+        rs_scenario *sc = flat_landing(rules[k], sets, 1);
         rs_run run = {.record_trajectory = true};
         simulate_ok(sc, &run);
         assert_true(run.impact_count >= 1);
@@ -623,7 +620,7 @@ static void test_bottoming_arrest_keeps_the_impulse(void **state)
         double dt = r->model.contact.duration, deepest = 0.0;
         for (double t = r->time; t <= r->time + dt; t += 1e-3)
             deepest = fmax(deepest, wheel_depth_at(sc, &run, t));
-        print_message("bottoming %s: deepest %.4f m, arrests %d, net dVz %.4f, model %.4f m/s\n",
+        print_message("%s: deepest %.4f m, arrests %d, net dVz %.4f, model %.4f m/s\n",
                       rules[k], deepest, r->arrests, r->net_change.vertical,
                       r->result.change.vertical);
         assert_true(r->bottomed > 0.0);
@@ -642,6 +639,8 @@ static void test_bottoming_arrest_keeps_the_impulse(void **state)
     }
 }
 
+/* The elastic limit: with settings.rebound_speed, no impact's contact point leaves faster than
+ * it, and an impact that approaches slowly keeps the part's own restitution. */
 static void test_rebound_speed_caps_restitution(void **state)
 {
     (void)state;

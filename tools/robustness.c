@@ -15,6 +15,7 @@
 #include "sim/montecarlo.h"
 #include "tools/atomic_file.h"
 #include "tools/batch_output.h"
+#include "tools/vary.h"
 
 /* ---- the run's own values --------------------------------------------------------------- */
 
@@ -333,20 +334,12 @@ int rs_neighbourhood_make(const rs_scenario_source *source, const rs_scenario *s
 
 /* ---- the neighbours ---------------------------------------------------------------------- */
 
-/* 12 significant digits, as a sweep's values: the value the CSV shows is the value that ran. */
-static double round_decimal(double x)
-{
-    char text[32];
-    snprintf(text, sizeof text, "%.12g", x);
-    return strtod(text, NULL);
-}
-
 double rs_neighbour_value(const rs_neighbourhood *hood, long neighbour, int k)
 {
     const rs_neighbour_input *in = &hood->input[k];
     rs_distribution range = {RS_DIST_UNIFORM, in->nominal - in->half_width,
                              in->nominal + in->half_width, 0.0, RS_DIM_NONE};
-    return round_decimal(rs_sample(&range, hood->seed, neighbour, k));
+    return rs_round_decimal(rs_sample(&range, hood->seed, neighbour, k));
 }
 
 int rs_neighbour_job(const void *data, long index, rs_batch_assignments *out)

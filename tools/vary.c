@@ -31,9 +31,7 @@ static int split_value(const char *text, const char *end, double *number, char *
     return 0;
 }
 
-/* A grid value as its 12-digit decimal (0.24, not 0.24000000000000002), so the value the CSV
- * shows is the value that ran, and `rollsim run --set` with it repeats the row. */
-static double round_decimal(double x)
+double rs_round_decimal(double x)
 {
     char text[32];
     snprintf(text, sizeof text, "%.12g", x);
@@ -64,7 +62,7 @@ static int parse_range(rs_vary *v, const char *values, char *err, size_t errlen)
     if (!v->values) return rs_error(err, errlen, "out of memory");
     v->count = (int)n;
     for (long i = 0; i < n; i++)
-        v->values[i] = round_decimal(n == 1 ? lo : lo + (hi - lo) * (double)i / (double)(n - 1));
+        v->values[i] = rs_round_decimal(n == 1 ? lo : lo + (hi - lo) * (double)i / (double)(n - 1));
     return 0;
 }
 

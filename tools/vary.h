@@ -21,6 +21,10 @@ typedef struct rs_vary {
 int rs_vary_parse(const char *text, rs_vary *vary, char *err, size_t errlen);
 void rs_vary_free(rs_vary *vary);
 
+/* x as its 12-digit decimal (0.24, not 0.24000000000000002): a batch value as its CSV shows
+ * it, so that `rollsim run --set` with it repeats the row (sweeps, robustness). */
+double rs_round_decimal(double x);
+
 /* "KEY=VALUEUNIT" for value index i, into out. */
 void rs_vary_assignment(const rs_vary *vary, int i, char *out, size_t size);
 
