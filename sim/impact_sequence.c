@@ -66,15 +66,46 @@ static int solve_impact(rs_impact_def *def, rs_impact_record *rec)
     return rs_impact_solve(def, &rec->result) == RS_IMPACT_OK ? 0 : -1;
 }
 
-/* Sets up the impact model for a touchdown; false when the touchdown is not an impact (the
- * contact point does not approach fast enough: sustained contact takes it). */
+/* Which geometry an impact's model is set up on: the representative one (settings.pose_rule and
+ * point_rule), the first touch with the part's duration, or the first touch as a collision of no
+ * duration (settings.slow_touchdown: collision). */
+typedef enum geometry_rule {
+    GEOMETRY_REPRESENTATIVE, GEOMETRY_FIRST_TOUCH, GEOMETRY_COLLISION
+} geometry_rule;
+
+/* The first touch's geometry: the touching point, the CG where it is, the roll plane of the face
+ * touched. */
+static int first_touch_geometry(const run_context *c, int part, const rs_body_state *s,
+                                const rs_ground_contact *touch, contact_geometry *g)
+{
+    double R[9];
+    rs_quat_to_matrix(s->orientation, R);
+    rs_ground_piece face;
+    rs_ground_face_plane(&c->sc->ground, touch->piece, touch->normal, &face);
+    memcpy(g->normal, face.shape == RS_GROUND_PLANE ? face.normal : touch->normal,
+           sizeof g->normal);
+    if (seq_roll_plane(R, g->normal, g->roll_axis, g->direction) != 0) return -1;
+    memcpy(g->point, touch->point, sizeof g->point);
+    memcpy(g->cg, s->position, sizeof g->cg);
+    g->parts = 1u << part;
+    return 0;
+}
+
+/* Sets up the impact model for a touchdown on the geometry `rule` names; false when the
+ * touchdown is not an impact there (the contact point does not approach fast enough). */
 static bool impact_model(const run_context *c, int part, const rs_body_state *s,
-                         const rs_ground_contact *touch, rs_impact_record *rec)
+                         const rs_ground_contact *touch, geometry_rule rule,
+                         rs_impact_record *rec)
 {
     const rs_part *p = &c->sc->vehicle.parts[part];
     contact_geometry g;
-    double duration = rolling_duration(c, p->contact.duration, rs_norm(s->angular_velocity));
-    if (seq_representative_geometry(c, part, s, touch, duration, &g) != 0) return false;
+    double duration = rule == GEOMETRY_COLLISION
+                          ? 0.0
+                          : rolling_duration(c, p->contact.duration, rs_norm(s->angular_velocity));
+    int status = rule == GEOMETRY_REPRESENTATIVE
+                     ? seq_representative_geometry(c, part, s, touch, duration, &g)
+                     : first_touch_geometry(c, part, s, touch, &g);
+    if (status != 0) return false;
     const rs_surface *surface = rs_ground_surface_at(&c->sc->ground, touch->piece, g.point);
     double R[9], rho[3];
     rs_quat_to_matrix(s->orientation, R);
@@ -102,13 +133,15 @@ static bool impact_model(const run_context *c, int part, const rs_body_state *s,
     if (vzc < 0.0)
         def->contact.restitution = fmin(def->contact.restitution, c->set->rebound_speed / -vzc);
     double e = def->contact.restitution, g_dt = def->contact.gravity * def->contact.duration;
+    if (rule == GEOMETRY_COLLISION) g_dt = 0.0;   /* the weight is the contact's that follows */
     if (!(vzc < 0.0) || -vzc < c->set->sustained_contact_speed ||
         (1.0 + e) * -vzc < c->set->impact_speed_ratio * g_dt)
         return false;
     if (solve_impact(def, rec) != 0) return false;
     /* A contact region stays in contact only while the body rolls through a limited angle:
      * at high roll rates the impact is shorter than the part's measured duration. */
-    for (int pass = 0; c->set->impact_roll_span > 0.0 && pass < 2; pass++) {
+    for (int pass = 0; rule != GEOMETRY_COLLISION && c->set->impact_roll_span > 0.0 && pass < 2;
+         pass++) {
         double mean_rate = fabs(def->before.roll_rate + 0.5 * rec->result.change.roll_rate);
         double limited = rolling_duration(c, p->contact.duration, mean_rate);
         if (limited == def->contact.duration) break;
@@ -172,7 +205,8 @@ static int impact_pulses(const run_context *c, rs_impact_record *rec, int index,
     int count = 0;
     rec->compression_time = 0.0;
     rec->compression_share = 1.0;
-    switch (c->set->impulse) {
+    /* A collision of no duration: all of it at once (there is no weight impulse). */
+    switch (dt > 0.0 ? c->set->impulse : RS_IMPULSE_LITERAL) {
     case RS_IMPULSE_PHASED: {
         double t_c = e * dt / (1.0 + e);
         pulses[count++] = make_pulse(rec, index, t0, t1, 0.0, 1.0, true);
@@ -255,7 +289,17 @@ bool seq_try_impact(run_context *c, int part, rs_body_state *s, const rs_ground_
     rs_cross(s->angular_velocity, arm, spin);
     double closing = -(rs_dot(s->velocity, touch->normal) + rs_dot(spin, touch->normal));
     if (closing < c->set->sustained_contact_speed) return false;
-    if (!impact_model(c, part, s, touch, &rec)) return false;
+    bool impact = impact_model(c, part, s, touch, GEOMETRY_REPRESENTATIVE, &rec);
+    /* Closing fast, but no impact on the representative geometry: the touching point's own. */
+    if (!impact && c->set->slow_touchdown == RS_SLOW_COLLISION)
+        impact = impact_model(c, part, s, touch, GEOMETRY_FIRST_TOUCH, &rec) ||
+                 impact_model(c, part, s, touch, GEOMETRY_COLLISION, &rec);
+    if (!impact) {
+        c->run->outcome.contact_touchdowns++;
+        c->run->outcome.contact_touchdown_speed =
+            rs_max(c->run->outcome.contact_touchdown_speed, closing);
+        return false;
+    }
     rs_impact_record *slot = new_impact(c->run);
     if (!slot) return false;
     rec.time = s->time;

@@ -113,6 +113,10 @@ typedef struct rs_outcome {
     int max_penetration_part;        /* which part, or -1 */
     double rest_penetration;         /* the deepest overlap of any part at the end, m */
     int rest_penetration_part;       /* that part, or -1 when none overlaps */
+    int contact_touchdowns;          /* touchdowns closing at sustained_contact_speed or faster
+                                      * with no impact on any geometry, left to sustained contact
+                                      * (an inelastic collision with sliding friction) */
+    double contact_touchdown_speed;  /* m/s: the fastest closing of those */
     int steps;
     uint64_t state_hash;
     rs_body_state release, rest;

@@ -145,6 +145,9 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
     static const char *const bottomings[] = {"end", "arrest", NULL};
     s->bottoming = (rs_bottoming)rs_config_choice(rd, map, "bottoming", bottomings, d.bottoming,
                                                   false);
+    static const char *const slows[] = {"contact", "collision", NULL};
+    s->slow_touchdown = (rs_slow_touchdown)rs_config_choice(rd, map, "slow_touchdown", slows,
+                                                            d.slow_touchdown, false);
     s->free_rolling_wheels = rs_config_bool(rd, map, "free_rolling_wheels", d.free_rolling_wheels);
     s->rolling_resistance = rs_config_quantity_in(rd, map, "rolling_resistance", RS_DIM_NONE,
                                                   d.rolling_resistance, false, 0.0, 1.0);

@@ -54,6 +54,14 @@ typedef enum rs_joining {
  * over what is left of dt (arrest): the whole impulse is the model's either way. */
 typedef enum rs_bottoming { RS_BOTTOMING_END = 0, RS_BOTTOMING_ARREST } rs_bottoming;
 
+/* A touchdown whose contact point closes fast, but whose representative geometry gives no impact
+ * (its point not approaching at the representative pose, or too slowly for the weight's impulse
+ * g dt): ODE's sustained contact takes it, an inelastic collision at the touching point with the
+ * part's sliding friction (contact, the default), or the impact model resolves it at the first
+ * touch: with its duration and weight impulse when that is an impact there, else as a collision
+ * of no duration, the weight left to the sustained contact that follows (collision). */
+typedef enum rs_slow_touchdown { RS_SLOW_CONTACT = 0, RS_SLOW_COLLISION } rs_slow_touchdown;
+
 typedef enum rs_point_rule { RS_POINT_DEEPEST = 0, RS_POINT_MIDDLE, RS_POINT_PRESSURE } rs_point_rule;
 
 typedef struct rs_sim_settings {
@@ -76,6 +84,7 @@ typedef struct rs_sim_settings {
     double contact_correction_speed; /* m/s: the fastest an overlap is pushed out */
     rs_joining joining;              /* what a part touching during an impact gets */
     rs_bottoming bottoming;          /* what an impact does when its region bottoms out */
+    rs_slow_touchdown slow_touchdown; /* a closing touchdown with no representative impact */
     bool free_rolling_wheels;        /* wheels roll freely (else locked: they slide any way) */
     double rolling_resistance;       /* free-rolling wheels along their rolling direction */
     double rest_speed, rest_rate;    /* m/s, rad/s: below both ... */

@@ -765,6 +765,50 @@ static void test_joining_region_adds_no_vertical_speed(void **state)
 /* Rest is the state when the vehicle became slow for good (rest_hold only confirms it): its
  * speed and rate are below the thresholds, the trajectory ends there, and the deepest overlap
  * of the run is no less than the one at rest. */
+/* settings.slow_touchdown (docs/sequence.md, "Touchdowns the representative geometry rejects"):
+ * at 45 mph the default's sequence has touchdowns whose touching point closes at over 1 m/s but
+ * whose representative geometry gives no impact; ODE's contact takes them, an inelastic collision
+ * with the part's sliding friction. With `collision` the impact model takes them at the first
+ * touch instead: fewer are left to the contact, and those of no duration (dt 0) obey the model
+ * as any impact does (its net change is its change), the point leaves the ground, and they add
+ * no ground speed and take energy. */
+static void test_slow_touchdown_collision(void **state)
+{
+    (void)state;
+    const char *contact_sets[] = {"launch.speed=45mph"};
+    const char *collision_sets[] = {"launch.speed=45mph", "settings.slow_touchdown=collision"};
+    rs_scenario *contact = default_scenario(contact_sets, 1);
+    rs_scenario *collision = default_scenario(collision_sets, 2);
+    rs_run a = {0}, b = {0};
+    simulate_ok(contact, &a);
+    simulate_ok(collision, &b);
+    print_message("left to the contact: %d touchdowns (fastest %.2f m/s) with contact, %d with "
+                  "collision\n", a.outcome.contact_touchdowns, a.outcome.contact_touchdown_speed,
+                  b.outcome.contact_touchdowns);
+    assert_true(a.outcome.contact_touchdowns > 0);
+    assert_true(a.outcome.contact_touchdown_speed > 1.0);
+    assert_true(b.outcome.contact_touchdowns < a.outcome.contact_touchdowns);
+    int collisions = 0;
+    for (int i = 0; i < b.impact_count; i++) {
+        const rs_impact_record *rec = &b.impacts[i];
+        if (rec->model.contact.duration > 0.0) continue;
+        collisions++;
+        const rs_impact_result *r = &rec->result;
+        assert_close(rec->net_change.ground, r->change.ground, 1e-9);
+        assert_close(rec->net_change.vertical, r->change.vertical, 1e-9);
+        assert_true(r->contact_vertical_after >= 0.0);
+        assert_true(fabs(rec->model.before.ground + r->change.ground) <=
+                    fabs(rec->model.before.ground) + 1e-9);   /* adds no ground speed */
+        assert_true(rec->energy_dissipated >= -1e-6);
+    }
+    print_message("%d collisions of no duration\n", collisions);
+    assert_true(collisions > 0);
+    rs_run_free(&a);
+    rs_run_free(&b);
+    free(contact);
+    free(collision);
+}
+
 static void test_rest_is_when_it_stopped(void **state)
 {
     (void)state;
@@ -833,6 +877,7 @@ int main(void)
         cmocka_unit_test(test_impact_roll_span_limits_duration),
         cmocka_unit_test(test_joining_friction),
         cmocka_unit_test(test_joining_region_adds_no_vertical_speed),
+        cmocka_unit_test(test_slow_touchdown_collision),
         cmocka_unit_test(test_rest_is_when_it_stopped),
         cmocka_unit_test(test_default_rollover_is_plausible),
     };

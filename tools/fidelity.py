@@ -72,7 +72,9 @@ def metrics(run, speed):
            "decel_travel": speed ** 2 / (2 * G * s["travel_distance_m"]) if s["travel_distance_m"] > 0 else 0,
            "decel_time": s["average_deceleration_g"], "peak_rate": s["peak_roll_rate_degps"],
            "max_pen": s["max_penetration_m"], "rest_pen": s["rest_penetration_m"],
-           "impacts": s["impact_count"], "duration": s["duration_s"]}
+           "impacts": s["impact_count"], "duration": s["duration_s"],
+           "contact_touchdowns": s["contact_touchdowns"],
+           "contact_touchdown_speed": s["contact_touchdown_speed_mps"]}
     # impacts that add ground speed or energy, and net dVz beyond the model's
     gain_speed = gain_energy = 0
     worst_extra_dvz = worst_extra_dvz_full = 0.0

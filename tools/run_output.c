@@ -48,6 +48,8 @@ static cJSON *settings_json(const rs_scenario *sc)
     cJSON_AddStringToObject(o, "joining", joinings[s->joining]);
     static const char *const bottomings[] = {"end", "arrest"};
     cJSON_AddStringToObject(o, "bottoming", bottomings[s->bottoming]);
+    static const char *const slows[] = {"contact", "collision"};
+    cJSON_AddStringToObject(o, "slow_touchdown", slows[s->slow_touchdown]);
     cJSON_AddBoolToObject(o, "free_rolling_wheels", s->free_rolling_wheels);
     cJSON_AddNumberToObject(o, "rolling_resistance", s->rolling_resistance);
     cJSON_AddNumberToObject(o, "rest_speed_mps", s->rest_speed);
@@ -169,6 +171,8 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
     cJSON_AddStringToObject(j, "rest_penetration_part",
                             o->rest_penetration_part >= 0
                                 ? sc->vehicle.parts[o->rest_penetration_part].name : "");
+    cJSON_AddNumberToObject(j, "contact_touchdowns", o->contact_touchdowns);
+    cJSON_AddNumberToObject(j, "contact_touchdown_speed_mps", o->contact_touchdown_speed);
     cJSON_AddNumberToObject(j, "steps", o->steps);
     cJSON_AddItemToObject(j, "settings", settings_json(sc));
     char hash[17];
