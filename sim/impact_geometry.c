@@ -119,6 +119,8 @@ int seq_representative_geometry(const run_context *c, int part, const rs_body_st
     if (seq_roll_plane(R, g->normal, g->roll_axis, g->direction) != 0) return -1;
 
     double delay = c->set->pose_rule == RS_POSE_DELAYED ? c->set->pose_fraction * duration : 0.0;
+    double rate = rs_norm(s->angular_velocity), limit = c->set->pose_roll_limit;
+    if (limit > 0.0 && rate * delay > limit) delay = limit / rate;
     rs_part_pose pose;
     ballistic_pose(c, s, delay, &pose);
     memcpy(g->cg, pose.position, sizeof g->cg);

@@ -122,6 +122,8 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
                                                           false);
     s->impact_speed_ratio = rs_config_quantity_in(rd, map, "impact_speed_ratio", RS_DIM_NONE,
                                                   d.impact_speed_ratio, false, 0.0, 10.0);
+    s->pose_roll_limit = rs_config_quantity_in(rd, map, "pose_roll_limit", RS_DIM_ANGLE,
+                                               d.pose_roll_limit, false, 0.0, M_PI);
     s->impact_roll_span = rs_config_quantity_in(rd, map, "impact_roll_span", RS_DIM_ANGLE,
                                                 d.impact_roll_span, false, 0.0, M_PI);
     s->rebound_speed = rs_config_quantity_in(rd, map, "rebound_speed", RS_DIM_SPEED,

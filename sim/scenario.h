@@ -73,6 +73,7 @@ typedef struct rs_sim_settings {
     rs_point_rule point_rule;        /* the contact point in that pose */
     rs_impulse_application impulse;  /* how an impact's impulse is applied (impact_sequence.c) */
     double impact_speed_ratio;       /* a touchdown is an impact if (1+e)|v_zc| >= this * g dt */
+    double pose_roll_limit;          /* rad: the delayed pose turns at most this far (0: no limit) */
     double impact_roll_span;         /* rad: an impact lasts at most the time to roll this far at
                                       * its mean roll rate (0: the part's duration always) */
     double rebound_speed;            /* m/s: the fastest the contact point leaves the ground, the

@@ -809,6 +809,40 @@ static void test_slow_touchdown_collision(void **state)
     free(collision);
 }
 
+/* settings.pose_roll_limit: the delayed pose turns at most this far. The default run's impact 1
+ * (74 deg/s, a quarter of 0.225 s: 4.2 deg) keeps its geometry under a 5 deg limit; impact 2
+ * (246 deg/s, a quarter of 0.17 s: 10.5 deg) gets another impact angle. A limit of 90 deg
+ * changes nothing. */
+static void test_pose_roll_limit(void **state)
+{
+    (void)state;
+    const char *none[] = {"settings.pose_roll_limit=90deg"};
+    const char *five[] = {"settings.pose_roll_limit=5deg"};
+    rs_scenario *base = default_scenario(NULL, 0), *wide = default_scenario(none, 1);
+    rs_scenario *tight = default_scenario(five, 1);
+    rs_run a = {0}, b = {0}, c = {0};
+    simulate_ok(base, &a);
+    simulate_ok(wide, &b);
+    simulate_ok(tight, &c);
+    assert_true(a.outcome.state_hash == b.outcome.state_hash);
+    assert_true(a.impact_count >= 2 && c.impact_count >= 2);
+    assert_close(c.impacts[0].model.pose.impact_angle, a.impacts[0].model.pose.impact_angle, 1e-12);
+    double turned = fabs(a.impacts[1].model.before.roll_rate) * 0.25 *
+                    a.impacts[1].model.contact.duration;
+    print_message("impact 2 turns %.1f deg in its delay; phi %.2f deg, limited %.2f deg\n",
+                  turned / DEGREE, a.impacts[1].model.pose.impact_angle / DEGREE,
+                  c.impacts[1].model.pose.impact_angle / DEGREE);
+    assert_true(turned > 5.0 * DEGREE);
+    assert_true(fabs(c.impacts[1].model.pose.impact_angle - a.impacts[1].model.pose.impact_angle) >
+                0.5 * DEGREE);
+    rs_run_free(&a);
+    rs_run_free(&b);
+    rs_run_free(&c);
+    free(base);
+    free(wide);
+    free(tight);
+}
+
 static void test_rest_is_when_it_stopped(void **state)
 {
     (void)state;
@@ -878,6 +912,7 @@ int main(void)
         cmocka_unit_test(test_joining_friction),
         cmocka_unit_test(test_joining_region_adds_no_vertical_speed),
         cmocka_unit_test(test_slow_touchdown_collision),
+        cmocka_unit_test(test_pose_roll_limit),
         cmocka_unit_test(test_rest_is_when_it_stopped),
         cmocka_unit_test(test_default_rollover_is_plausible),
     };

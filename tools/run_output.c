@@ -31,6 +31,7 @@ static cJSON *settings_json(const rs_scenario *sc)
     cJSON_AddNumberToObject(o, "touchdown_tolerance_s", s->touchdown_tolerance);
     cJSON_AddStringToObject(o, "pose_rule", s->pose_rule == RS_POSE_DELAYED ? "delayed" : "first_touch");
     cJSON_AddNumberToObject(o, "pose_fraction", s->pose_fraction);
+    cJSON_AddNumberToObject(o, "pose_roll_limit_deg", s->pose_roll_limit * DEG);
     static const char *const point_rules[] = {"deepest", "middle", "pressure"};
     cJSON_AddStringToObject(o, "point_rule", point_rules[s->point_rule]);
     static const char *const impulses[] = {"spread", "instant", "literal", "phased", "arrest"};
