@@ -641,13 +641,15 @@ static void test_varied_axis_labels(void **state)
 {
     (void)state;
     char label[128];
-    rs_plot_varied_label("launch.speed[mph]", label, sizeof label);
+    rs_plot_varied_label("launch.speed", "mph", label, sizeof label);
     assert_string_equal(label, "launch.speed [mph]");
-    rs_plot_varied_label("vehicle.contact.roof.friction", label, sizeof label);
+    rs_plot_varied_label("launch.speed[mph]", NULL, label, sizeof label);   /* an older file */
+    assert_string_equal(label, "launch.speed [mph]");
+    rs_plot_varied_label("vehicle.contact.roof.friction", "1", label, sizeof label);
     assert_string_equal(label, "vehicle.contact.roof.friction");
-    rs_plot_varied_label("vehicle.parts.roof.restitution", label, sizeof label);
+    rs_plot_varied_label("vehicle.parts.roof.restitution", NULL, label, sizeof label);
     assert_string_equal(label, "vehicle.parts.roof.restitution");
-    rs_plot_varied_label("vehicle.template.track", label, sizeof label);
+    rs_plot_varied_label("vehicle.template.track", NULL, label, sizeof label);
     assert_string_equal(label, "vehicle.template.track [SI]");
 }
 

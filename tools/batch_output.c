@@ -6,11 +6,23 @@
 
 #include "tools/run_output.h"
 
-void rs_write_outcome_header(FILE *out)
+rs_csv_heading rs_batch_input_heading(const char *key, const char *unit)
 {
-    fprintf(out, ",status,quarter_turns,rest_orientation,roll_distance_m,travel_distance_m,"
-                 "duration_s,trip_speed_mps,average_deceleration_g,peak_roll_rate_degps,"
-                 "impact_count,end,state_hash,error");
+    return (rs_csv_heading){key, unit[0] ? unit : "1"};
+}
+
+void rs_write_batch_header(FILE *out, const rs_csv_heading *inputs, int input_count)
+{
+    /* SI, whatever --units says: rs_write_outcome_row's values. */
+    static const rs_csv_heading outcomes[] = {
+        {"status", ""},          {"quarter_turns", "1"},         {"rest_orientation", ""},
+        {"roll_distance", "m"},  {"travel_distance", "m"},       {"duration", "s"},
+        {"trip_speed", "m/s"},   {"average_deceleration", "g"},  {"peak_roll_rate", "deg/s"},
+        {"impact_count", "1"},   {"end", ""},                    {"state_hash", ""},
+        {"error", ""}};
+    const rs_csv_heading *lists[] = {inputs, outcomes};
+    const int counts[] = {input_count, sizeof outcomes / sizeof outcomes[0]};
+    rs_csv_write_heading_lists(out, lists, counts, 2);
 }
 
 /* A field CSV-safe: quoted, with quotes doubled. */

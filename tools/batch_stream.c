@@ -45,6 +45,28 @@ static bool is_batch_row(const rs_batch_table *table, long row, const char *line
     return matches;
 }
 
+/* As many lines as the header has (its names and its units), joined into *line: their length;
+ * 0 when the file ends before them (nothing to resume), -1 out of memory. */
+static ssize_t read_header_lines(FILE *f, const char *header, char **line, size_t *capacity)
+{
+    char *joined = NULL;
+    size_t size = 0;
+    FILE *out = open_memstream(&joined, &size);
+    if (!out) return -1;
+    bool whole = true;
+    for (const char *p = header; *p && whole; p++) {
+        if (*p != '\n') continue;
+        ssize_t length = getline(line, capacity, f);
+        whole = length > 0 && (*line)[length - 1] == '\n';
+        if (whole) fwrite(*line, 1, (size_t)length, out);
+    }
+    fclose(out);
+    free(*line);
+    *line = joined;
+    *capacity = size + 1;
+    return whole ? (ssize_t)size : 0;
+}
+
 /* Reads the rows the partial file holds into results, counting them in s->kept, and the bytes
  * they and the header take (anything after: a row a crash cut short). 0, or -1 with
  * s->error. */
@@ -61,10 +83,12 @@ static int read_kept_rows(rs_batch_stream *s, const char *partial, rs_batch_resu
     char *header = header_text(s->table), *line = NULL;
     size_t capacity = 0;
     int status = 0;
-    ssize_t length = getline(&line, &capacity, f);
-    if (length <= 0 || line[length - 1] != '\n') {
+    ssize_t length = header ? read_header_lines(f, header, &line, &capacity) : -1;
+    int header_lines = 0;
+    for (const char *p = header; p && *p; p++) header_lines += *p == '\n';
+    if (length <= 0) {
         /* empty, or not even a whole header: start again */
-    } else if (!header || strcmp(line, header) != 0) {
+    } else if (strcmp(line, header) != 0) {
         snprintf(s->error, sizeof s->error, "%s: its header is not this %s's (other --vary "
                  "keys or units?): run without --resume to start again", partial, s->command);
         status = -1;
@@ -76,7 +100,7 @@ static int read_kept_rows(rs_batch_stream *s, const char *partial, rs_batch_resu
             if (!is_batch_row(s->table, s->kept, line, &results[s->kept])) {
                 snprintf(s->error, sizeof s->error, "%s: line %ld is not row %ld of this %s "
                          "(other values, seed or samples?): run without --resume to start "
-                         "again", partial, s->kept + 2, s->kept, s->command);
+                         "again", partial, s->kept + header_lines + 1, s->kept, s->command);
                 status = -1;
                 break;
             }

@@ -143,59 +143,21 @@ static int parse_number(const char *text, double *value)
 
 /* ---- the table's layout ---------------------------------------------------------------- */
 
-/* How a trajectory file lays its table out. rollsim's trajectory.csv: a header line, then rows.
- * A video-tracking tool's export (Tracker and the like) may also have a title line above the
- * header (the track's name: one cell), a row of units under it ("t,x,y" then "s,m,m"),
- * semicolons or tabs between the cells and, then, decimal commas ("0,033"). */
+/* How a trajectory file lays its table out. rollsim's trajectory.csv: a header line, a units
+ * row, then rows (an older one: the units in the names, no units row). A video-tracking tool's
+ * export (Tracker and the like) may also have a title line above the header (the track's name:
+ * one cell), a row of units under it ("t,x,y" then "s,m,m"), semicolons or tabs between the
+ * cells and, then, decimal commas ("0,033"). The title line and the units row are taken out of
+ * the cells (csv_cells.h); rs_csv_line gives a row's line in the file. */
 typedef struct table_layout {
     char delimiter;
     int title_lines;             /* 0, or 1: a one-cell line above the header, left out */
-    int units_row;               /* the row of units under the header, or -1 */
-    int data_row;                /* the first row of data */
+    int units_line;              /* the file line of the units row, or 0 */
     int decimal_commas;          /* cells read with a decimal comma */
 } table_layout;
 
 /* The file line of a row of cells. */
-static int line_of(const table_layout *layout, int row) { return row + 1 + layout->title_lines; }
-
-/* "s", "[s]", "(deg)", "°": the unit symbol, without its brackets, in buffer. */
-static const char *unit_symbol(const char *cell, char *buffer, size_t size)
-{
-    size_t n = strlen(cell);
-    if (n >= 2 && ((cell[0] == '[' && cell[n - 1] == ']') || (cell[0] == '(' && cell[n - 1] == ')')))
-        snprintf(buffer, size, "%.*s", (int)(n - 2), cell + 1);
-    else
-        snprintf(buffer, size, "%s", cell);
-    if (strcmp(buffer, "\xc2\xb0") == 0 || strcmp(buffer, "degrees") == 0)
-        snprintf(buffer, size, "deg");
-    return buffer;
-}
-
-static bool is_unit_name(const char *cell)
-{
-    static const rs_dimension dims[] = {RS_DIM_TIME, RS_DIM_LENGTH, RS_DIM_ANGLE, RS_DIM_SPEED,
-                                        RS_DIM_ANGULAR_RATE, RS_DIM_ACCELERATION, RS_DIM_MASS,
-                                        RS_DIM_FORCE, RS_DIM_ENERGY};
-    char symbol[32];
-    double scale;
-    unit_symbol(cell, symbol, sizeof symbol);
-    for (size_t d = 0; d < sizeof dims / sizeof dims[0]; d++)
-        if (rs_unit_scale(symbol, dims[d], &scale) == 0) return true;
-    return false;
-}
-
-/* A row whose cells, all those not empty and at least one, are unit names. */
-static bool is_units_row(const rs_csv_cells *t, int row)
-{
-    int units = 0;
-    for (int c = 0; c < t->widths[row]; c++) {
-        const char *cell = t->cells[row][c];
-        if (!cell) continue;
-        if (!is_unit_name(cell)) return false;
-        units++;
-    }
-    return units > 0;
-}
+static int line_of(const rs_csv_cells *t, int row) { return rs_csv_line(t, row); }
 
 /* A title line: one cell not empty, above a wider line. */
 static bool is_title_row(const rs_csv_cells *t)
@@ -213,26 +175,20 @@ static void drop_first_row(rs_csv_cells *t)
     memmove(t->cells, t->cells + 1, (size_t)(t->rows - 1) * sizeof *t->cells);
     memmove(t->widths, t->widths + 1, (size_t)(t->rows - 1) * sizeof *t->widths);
     t->rows--;
+    t->lines_above++;
 }
 
 /* The trajectory's cells and how they are laid out: at least a header and a row of data. */
 static int read_table(const char *path, rs_csv_cells *t, table_layout *layout, char *err,
                       size_t errlen)
 {
-    *layout = (table_layout){.delimiter = rs_csv_sniff_delimiter(path), .units_row = -1,
-                             .data_row = 1};
+    *layout = (table_layout){.delimiter = rs_csv_sniff_delimiter(path)};
     if (rs_csv_read_delimited(path, layout->delimiter, t, err, errlen) != 0) return -1;
-    if (is_title_row(t)) {
-        drop_first_row(t);
-        layout->title_lines = 1;
-    }
-    if (t->rows >= 2 && is_units_row(t, 1)) {
-        layout->units_row = 1;
-        layout->data_row = 2;
-    }
-    if (layout->delimiter != ',')
-        layout->decimal_commas = rs_csv_decimal_commas(t, layout->data_row);
-    if (t->rows > layout->data_row) return 0;
+    if (is_title_row(t)) drop_first_row(t);
+    layout->title_lines = t->lines_above;
+    if (rs_csv_take_units_row(t)) layout->units_line = rs_csv_units_line(t);
+    if (layout->delimiter != ',') layout->decimal_commas = rs_csv_decimal_commas(t, 1);
+    if (t->rows > 1) return 0;
     rs_csv_free(t);
     return rs_error(err, errlen, "%s: expected a header line and rows of data", path);
 }
@@ -272,18 +228,19 @@ static double input_scale(const column_spec *spec, rs_dimension dim)
 }
 
 /* The unit of the column `name` (cell `column`): its suffix, the units row, or --input-units. */
-static int column_unit(const rs_csv_cells *t, const table_layout *layout, const char *path,
-                       const char *name, int column, rs_dimension dim, const column_spec *spec,
-                       double *scale, char *err, size_t errlen)
+static int column_unit(const rs_csv_cells *t, const char *path, const char *name, int column,
+                       rs_dimension dim, const column_spec *spec, double *scale, char *err,
+                       size_t errlen)
 {
     const char *underscore = strrchr(name, '_');
     if (underscore && rs_csv_unit_scale(underscore + 1, dim, scale) == 0) return 0;
-    const char *unit = layout->units_row >= 0 ? rs_csv_text(t, layout->units_row, column) : NULL;
+    const char *unit = rs_csv_unit(t, column);
     if (unit) {
         char symbol[32];
-        if (rs_unit_scale(unit_symbol(unit, symbol, sizeof symbol), dim, scale) == 0) return 0;
+        if (rs_unit_scale(rs_csv_unit_symbol(unit, symbol, sizeof symbol), dim, scale) == 0)
+            return 0;
         return rs_error(err, errlen, "%s: line %d: column '%s': unit '%s' is not %s %s unit "
-                        "(expected one of %s)", path, line_of(layout, layout->units_row), name,
+                        "(expected one of %s)", path, rs_csv_units_line(t), name,
                         unit, rs_dimension_article(dim), rs_dimension_name(dim), rs_dimension_units(dim));
     }
     if (spec->has_input_units) {
@@ -292,14 +249,14 @@ static int column_unit(const rs_csv_cells *t, const table_layout *layout, const 
     }
     return rs_error(err, errlen, "%s: line %d: column '%s' has no %s unit: name it %s_UNIT "
                     "(UNIT one of %s), put a row of units under the header, or give "
-                    "--input-units", path, line_of(layout, 0), name, rs_dimension_name(dim), name,
+                    "--input-units", path, line_of(t, 0), name, rs_dimension_name(dim), name,
                     rs_dimension_units(dim));
 }
 
 /* -1 with err; pc->column[q] is then -1 when the column is not in the file at all. */
-static int locate_pose_column(const rs_csv_cells *t, const table_layout *layout,
-                              const char *path, int q, const column_spec *spec,
-                              pose_columns *pc, char *err, size_t errlen)
+static int locate_pose_column(const rs_csv_cells *t, const char *path, int q,
+                              const column_spec *spec, pose_columns *pc, char *err,
+                              size_t errlen)
 {
     rs_dimension dim = pose_dimension(q);
     int *column = &pc->column[q];
@@ -313,20 +270,20 @@ static int locate_pose_column(const rs_csv_cells *t, const table_layout *layout,
     *column = rs_csv_column(t, name);
     if (*column < 0 && q == POSE_TIME && !spec->names[q]) *column = rs_csv_column(t, name = "time");
     if (*column >= 0)
-        return column_unit(t, layout, path, name, *column, dim, spec, scale, err, errlen);
+        return column_unit(t, path, name, *column, dim, spec, scale, err, errlen);
     if (spec->names[q])
         return rs_error(err, errlen, "%s: line %d: no column '%s' (from --columns)", path,
-                        line_of(layout, 0), name);
+                        line_of(t, 0), name);
     return rs_error(err, errlen, "%s: line %d: no column '%s_UNIT' with %s %s unit (%s_%s, ...; "
                     "or name the columns with --columns; planar data: t, y, z, roll only)", path,
-                    line_of(layout, 0), name, rs_dimension_article(dim), rs_dimension_name(dim), name,
+                    line_of(t, 0), name, rs_dimension_article(dim), rs_dimension_name(dim), name,
                     dim == RS_DIM_TIME ? "s" : dim == RS_DIM_LENGTH ? "m" : "deg");
 }
 
 /* Every column, or t, y, z, roll only (planar data, *planar set). */
-static int locate_pose_columns(const rs_csv_cells *t, const table_layout *layout,
-                               const char *path, const column_spec *spec, pose_columns *pc,
-                               bool *planar, char *err, size_t errlen)
+static int locate_pose_columns(const rs_csv_cells *t, const char *path,
+                               const column_spec *spec, pose_columns *pc, bool *planar,
+                               char *err, size_t errlen)
 {
     char first_absent[768] = "";
     int absent = 0, absent_outside = 0;
@@ -339,7 +296,7 @@ static int locate_pose_columns(const rs_csv_cells *t, const table_layout *layout
             continue;
         }
         char message[768];
-        if (locate_pose_column(t, layout, path, q, spec, pc, message, sizeof message) == 0)
+        if (locate_pose_column(t, path, q, spec, pc, message, sizeof message) == 0)
             continue;
         if (pc->column[q] >= 0) return rs_error(err, errlen, "%s", message);
         if (absent++ == 0) snprintf(first_absent, sizeof first_absent, "%s", message);
@@ -378,9 +335,9 @@ static bool pose_value_in_domain(int q, double value)
     return fabs(value) <= pose_limit(q);
 }
 
-static row_status read_pose_row(const rs_csv_cells *t, const table_layout *layout,
-                                const char *path, int row, const pose_columns *pc,
-                                rs_pose_sample *sample, char *err, size_t errlen)
+static row_status read_pose_row(const rs_csv_cells *t, const char *path, int row,
+                                const pose_columns *pc, rs_pose_sample *sample, char *err,
+                                size_t errlen)
 {
     double flag;
     if (pc->event_column >= 0 &&
@@ -393,20 +350,20 @@ static row_status read_pose_row(const rs_csv_cells *t, const table_layout *layou
         const char *text = rs_csv_text(t, row, pc->column[q]);
         if (pc->column[q] >= t->widths[row]) {
             rs_error(err, errlen, "%s: line %d: %d cells, but column '%s' is cell %d", path,
-                     line_of(layout, row), t->widths[row], t->cells[0][pc->column[q]],
+                     line_of(t, row), t->widths[row], t->cells[0][pc->column[q]],
                      pc->column[q] + 1);
             return ROW_BAD;
         }
         if (!text) { missing = true; continue; }
         if (parse_number(text, &value[q]) != 0) {
             rs_error(err, errlen, "%s: line %d: column '%s': '%s' is not a number", path,
-                     line_of(layout, row), t->cells[0][pc->column[q]], text);
+                     line_of(t, row), t->cells[0][pc->column[q]], text);
             return ROW_BAD;
         }
         value[q] *= pc->scale[q];
         if (!pose_value_in_domain(q, value[q])) {
             rs_error(err, errlen, "%s: line %d: column '%s': %s is out of range, expected at most "
-                     "%g %s in magnitude (docs/reliability.md)", path, line_of(layout, row),
+                     "%g %s in magnitude (docs/reliability.md)", path, line_of(t, row),
                      t->cells[0][pc->column[q]], text, pose_limit(q),
                      q == POSE_TIME ? "s" : q <= POSE_Z ? "m" : "rad");
             return ROW_BAD;
@@ -416,7 +373,7 @@ static row_status read_pose_row(const rs_csv_cells *t, const table_layout *layou
     *sample = (rs_pose_sample){.time = value[POSE_TIME],
                                .position = {value[POSE_X], value[POSE_Y], value[POSE_Z]},
                                .roll = value[POSE_ROLL], .pitch = value[POSE_PITCH],
-                               .yaw = value[POSE_YAW], .line = line_of(layout, row)};
+                               .yaw = value[POSE_YAW], .line = line_of(t, row)};
     return ROW_SAMPLE;
 }
 
@@ -426,20 +383,19 @@ static int read_trajectory(const char *path, const column_spec *spec, rs_pose_sa
     rs_csv_cells t;
     *report = (trajectory_report){0};
     if (read_table(path, &t, &report->layout, err, errlen) != 0) return -1;
-    const table_layout *layout = &report->layout;
     pose_columns pc;
-    int status = locate_pose_columns(&t, layout, path, spec, &pc, &report->planar, err, errlen);
+    int status = locate_pose_columns(&t, path, spec, &pc, &report->planar, err, errlen);
     pc.event_column = rs_csv_column(&t, "impact");
     rs_pose_sample *out = status == 0 ? malloc((size_t)t.rows * sizeof *out) : NULL;
     if (status == 0 && !out) status = rs_error(err, errlen, "%s: out of memory", path);
     int n = 0;
-    for (int row = layout->data_row; status == 0 && row < t.rows; row++) {
-        row_status rs = read_pose_row(&t, layout, path, row, &pc, &out[n], err, errlen);
+    for (int row = 1; status == 0 && row < t.rows; row++) {
+        row_status rs = read_pose_row(&t, path, row, &pc, &out[n], err, errlen);
         if (rs == ROW_BAD) status = -1;
         else if (rs == ROW_SAMPLE) n++;
         else if (rs == ROW_EVENT) report->event_rows++;
         else if (report->missing_rows++ < MAX_LISTED_BREAKS)
-            report->missing_lines[report->missing_rows - 1] = line_of(layout, row);
+            report->missing_lines[report->missing_rows - 1] = line_of(&t, row);
     }
     rs_csv_free(&t);
     if (status != 0) {
@@ -648,14 +604,15 @@ static double sim_cell(const rs_csv_cells *t, const char *path, int row, const c
     if (*failed) return NAN;
     int c = rs_csv_unit_column(t, base, dim, &scale);
     if (c < 0) {
-        *failed = rs_error(err, errlen, "%s: line 1: no column '%s_UNIT' with %s %s unit", path,
-                           base, rs_dimension_article(dim), rs_dimension_name(dim));
+        *failed = rs_error(err, errlen, "%s: line 1: no column '%s' with %s %s unit in the "
+                           "units row (or '%s_UNIT')", path, base, rs_dimension_article(dim),
+                           rs_dimension_name(dim), base);
         return NAN;
     }
     const char *text = rs_csv_text(t, row, c);
     if (parse_number(text, &value) != 0)
         *failed = rs_error(err, errlen, "%s: line %d: column '%s': '%s' is not a number", path,
-                           row + 1, t->cells[0][c], text ? text : "");
+                           rs_csv_line(t, row), t->cells[0][c], text ? text : "");
     return value * scale;
 }
 
@@ -797,9 +754,8 @@ static void print_layout(FILE *out, const trajectory_report *r)
         fprintf(out, "  cells separated by %s%s\n", l->delimiter == '\t' ? "tabs" : "semicolons",
                 l->decimal_commas > 0 ? ", decimal commas" : "");
     if (l->title_lines > 0) fprintf(out, "  line 1 (a title) left out; the header is line 2\n");
-    if (l->units_row >= 0)
-        fprintf(out, "  units from the row under the header (line %d)\n",
-                line_of(l, l->units_row));
+    if (l->units_line > 0)
+        fprintf(out, "  units from the row under the header (line %d)\n", l->units_line);
     if (r->planar)
         fprintf(out, "  planar data (t, y, z, roll): the roll plane is world y-z; x, pitch and "
                      "yaw taken as 0\n");
@@ -1009,32 +965,56 @@ static void print_text(FILE *out, const analysis *a)
 
 /* ---- CSV ------------------------------------------------------------------------------- */
 
-/* Column-name unit words: as the impact table (tests/data/impacts-2008-01-0178.csv) names
- * them, so that its columns read back with rollsim fit-impact --csv once phi and r are added. */
-static const char *speed_word(rs_unit_system u) { return u == RS_UNITS_US ? "mph" : "mps"; }
-static const char *energy_word(rs_unit_system u) { return u == RS_UNITS_US ? "ftlb" : "J"; }
-static const char *length_word(rs_unit_system u) { return u == RS_UNITS_US ? "in" : "m"; }
-static const char *acceleration_word(rs_unit_system u)
+/* The columns as the impact table (tests/data/impacts-2008-01-0178.csv) names them, so that
+ * they read back with rollsim fit-impact --csv once phi and r are added; the units in the units
+ * row (csv_cells.h). */
+enum { MAX_CSV_COLUMNS = 64 };
+
+static void add_heading(rs_csv_heading *columns, int *count, const char *name, const char *unit)
 {
-    return u == RS_UNITS_US ? "ftps2" : "mps2";
+    if (*count < MAX_CSV_COLUMNS) columns[(*count)++] = (rs_csv_heading){name, unit};
 }
 
 static void print_csv_header(FILE *out, const analysis *a)
 {
     rs_unit_system u = a->units;
-    const char *v = speed_word(u), *e = energy_word(u);
-    fprintf(out, "impact,window_start_s,window_end_s,pre_s,post_s,dt_s,peak_fz_w,peak_fy_w,"
-                 "vy_i_%s,vy_i_unc_%s,vz_i_%s,vz_i_unc_%s,w_i_degps,w_i_unc_degps,"
-                 "video_dvy_%s,dvy_unc_%s,video_dvz_%s,dvz_unc_%s,video_dw_degps,dw_unc_degps",
-            v, v, v, v, v, v, v, v);
-    if (a->def.body.mass > 0.0)
-        fprintf(out, ",%s,k_roll_%s,video_de_%s,video_de_unc_%s,video_de_pct,video_de_unc_pct",
-                u == RS_UNITS_US ? "weight_lb" : "mass_kg", length_word(u), e, e);
-    if (a->sim)
-        fprintf(out, ",sim_impact,sim_vy_i_%s,sim_vz_i_%s,sim_w_i_degps,sim_dvy_%s,sim_dvz_%s,"
-                     "sim_dw_degps,sim_de_%s,z_vy_i,z_vz_i,z_w_i,z_dvy,z_dvz,z_dw,z_de",
-                v, v, v, v, e);
-    fprintf(out, ",neighbour_in_stencils\n");
+    const char *v = unit_of(RS_DIM_SPEED, u), *e = unit_of(RS_DIM_ENERGY, u);
+    const char *w = unit_of(RS_DIM_ANGULAR_RATE, u);
+    rs_csv_heading columns[MAX_CSV_COLUMNS];
+    int n = 0;
+    static const char *const times[] = {"window_start", "window_end", "pre", "post", "dt"};
+    add_heading(columns, &n, "impact", "1");
+    for (int k = 0; k < 5; k++) add_heading(columns, &n, times[k], "s");
+    add_heading(columns, &n, "peak_fz_w", "1");
+    add_heading(columns, &n, "peak_fy_w", "1");
+    static const char *const measured[][2] = {
+        {"vy_i", "vy_i_unc"}, {"vz_i", "vz_i_unc"}, {"w_i", "w_i_unc"},
+        {"video_dvy", "dvy_unc"}, {"video_dvz", "dvz_unc"}, {"video_dw", "dw_unc"}};
+    for (int k = 0; k < 6; k++) {
+        const char *unit = k % 3 == 2 ? w : v;
+        add_heading(columns, &n, measured[k][0], unit);
+        add_heading(columns, &n, measured[k][1], unit);
+    }
+    if (a->def.body.mass > 0.0) {
+        add_heading(columns, &n, "mass", unit_of(RS_DIM_MASS, u));
+        add_heading(columns, &n, "k_roll", unit_of(RS_DIM_LENGTH, u));
+        add_heading(columns, &n, "video_de", e);
+        add_heading(columns, &n, "video_de_unc", e);
+        add_heading(columns, &n, "video_de_share", "%");
+        add_heading(columns, &n, "video_de_share_unc", "%");
+    }
+    if (a->sim) {
+        static const char *const sim[] = {"sim_vy_i", "sim_vz_i", "sim_w_i", "sim_dvy",
+                                          "sim_dvz", "sim_dw", "sim_de"};
+        static const char *const z[] = {"z_vy_i", "z_vz_i", "z_w_i", "z_dvy", "z_dvz", "z_dw",
+                                        "z_de"};
+        add_heading(columns, &n, "sim_impact", "");
+        for (int k = 0; k < 7; k++)
+            add_heading(columns, &n, sim[k], k == 6 ? e : k % 3 == 2 ? w : v);
+        for (int k = 0; k < 7; k++) add_heading(columns, &n, z[k], "1");
+    }
+    add_heading(columns, &n, "neighbour_in_stencils", "1");
+    rs_csv_write_headings(out, columns, n);
 }
 
 static void csv_measured(FILE *out, rs_measured m, rs_dimension dim, rs_unit_system u)
@@ -1088,10 +1068,7 @@ static void print_csv(FILE *out, const analysis *a)
         csv_measured(out, m->change.vertical, RS_DIM_SPEED, u);
         csv_measured(out, m->change.roll_rate, RS_DIM_ANGULAR_RATE, u);
         if (a->def.body.mass > 0.0) {
-            double weight_or_mass = u == RS_UNITS_US
-                ? rs_to_output(a->def.body.mass * RS_STANDARD_GRAVITY, RS_DIM_FORCE, u)
-                : a->def.body.mass;
-            fprintf(out, ",%.6g,%.6g", weight_or_mass,
+            fprintf(out, ",%.6g,%.6g", out_value(a->def.body.mass, RS_DIM_MASS, u),
                     out_value(a->def.body.gyration[0], RS_DIM_LENGTH, u));
             if (m->has_energy) {
                 csv_measured(out, m->energy_loss, RS_DIM_ENERGY, u);
@@ -1243,11 +1220,18 @@ static void print_json(FILE *out, const analysis *a)
 
 static void series_header(FILE *f, rs_unit_system u)
 {
-    const char *v = speed_word(u), *acc = acceleration_word(u), *e = energy_word(u);
-    fprintf(f, "t_s,vy_%s,vy_unc_%s,vxy_%s,vxy_unc_%s,vz_%s,vz_unc_%s,roll_rate_degps,"
-               "roll_rate_unc_degps,pitch_rate_degps,pitch_rate_unc_degps,yaw_rate_degps,"
-               "yaw_rate_unc_degps,ay_%s,ay_unc_%s,az_%s,az_unc_%s,fy_w,fy_unc_w,fz_w,fz_unc_w,"
-               "ke_%s,ke_unc_%s\n", v, v, v, v, v, v, acc, acc, acc, acc, e, e);
+    const char *v = unit_of(RS_DIM_SPEED, u), *w = unit_of(RS_DIM_ANGULAR_RATE, u);
+    const char *acc = unit_of(RS_DIM_ACCELERATION, u), *e = unit_of(RS_DIM_ENERGY, u);
+    const rs_csv_heading columns[] = {
+        {"t", "s"},              {"vy", v},                   {"vy_unc", v},
+        {"vxy", v},              {"vxy_unc", v},              {"vz", v},
+        {"vz_unc", v},           {"roll_rate", w},            {"roll_rate_unc", w},
+        {"pitch_rate", w},       {"pitch_rate_unc", w},       {"yaw_rate", w},
+        {"yaw_rate_unc", w},     {"ay", acc},                 {"ay_unc", acc},
+        {"az", acc},             {"az_unc", acc},             {"fy_w", "1"},
+        {"fy_unc_w", "1"},       {"fz_w", "1"},               {"fz_unc_w", "1"},
+        {"ke", e},               {"ke_unc", e}};
+    rs_csv_write_headings(f, columns, sizeof columns / sizeof columns[0]);
 }
 
 static void series_row(FILE *f, const rs_motion_estimate *e, rs_unit_system u)

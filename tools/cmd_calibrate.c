@@ -212,7 +212,7 @@ static int read_csv_targets(const char *path, test_case *cal, char *err, size_t 
                 status = rs_csv_number(&t, path, row, u, unc_scale, &x->uncertainty, err, errlen);
             if (status == 0 && !(x->uncertainty > 0.0))
                 status = rs_error(err, errlen, "%s: line %d: column '%s': the uncertainty must "
-                                  "be > 0", path, row + 1, t.cells[0][u]);
+                                  "be > 0", path, rs_csv_line(&t, row), t.cells[0][u]);
             if (columns[k].kind == T_IMPACT_VZ) x->lead = lead;
             if (columns[k].kind == T_IMPACT_DVZ) x->span = span;
             if (status == 0) cal->target_count++;

@@ -15,6 +15,7 @@
 #include "sim/scenario.h"
 #include "tools/atomic_file.h"
 #include "tools/cli.h"
+#include "tools/csv_cells.h"
 #include "tools/gltf.h"
 #include "tools/run_dir.h"
 #include "tools/run_output.h"
@@ -55,13 +56,13 @@ void rs_help_export(FILE *out)
             "it the ground and the vehicle node, whose translation (the CG) and rotation\n"
             "(quaternion) are animated, LINEAR, at the trajectory's sample times; the parts are\n"
             "the vehicle node's children at their fixed places in the vehicle frame. Metres.\n\n"
-            "csv-anim: DIR/animation.csv: the header Time_s,X_m,Y_m,Z_m,Roll_deg,Pitch_deg,Yaw_deg\n"
-            "(X_ft, Y_ft, Z_ft with --units us), which any CSV reader takes as it is, and one row\n"
-            "per trajectory sample. Time in s; X, Y, Z the CG in the world frame; Roll, Pitch, Yaw in\n"
+            "csv-anim: DIR/animation.csv: the header Time,X,Y,Z,Roll,Pitch,Yaw, the same with\n"
+            "--units us, over a row of units s,m,m,m,deg,deg,deg (ft with --units us; pandas:\n"
+            "pd.read_csv(path, skiprows=[1])), and one row per trajectory sample. Time in s; X, Y, Z the CG in the world frame; Roll, Pitch, Yaw in\n"
             "deg: intrinsic z-y-x Euler angles (yaw about Z, then pitch about the new Y, then roll\n"
             "about the new X: R = Rz(Yaw) Ry(Pitch) Rx(Roll)), which is Blender's 'XYZ' Euler\n"
             "rotation mode; Roll and Yaw are unwrapped (continuous past +-180 deg). They are the\n"
-            "orientation's Euler angles, from the qw..qz columns of trajectory.csv; roll_deg of\n"
+            "orientation's Euler angles, from the qw..qz columns of trajectory.csv; roll of\n"
             "trajectory.csv is rollsim's accumulated roll, which matches Roll only while pitch\n"
             "stays small.\n\n");
     rs_option_value values[EXPORT_OPTION_COUNT];
@@ -109,30 +110,6 @@ static int trajectory_grow(trajectory *t)
     return 0;
 }
 
-enum { MAX_FIELDS = 64 };
-
-/* Splits line (modified) at commas; the number of fields. */
-static int split_fields(char *line, char **fields)
-{
-    int n = 0;
-    line[strcspn(line, "\r\n")] = '\0';
-    for (char *p = line;;) {
-        if (n == MAX_FIELDS) return n;
-        fields[n++] = p;
-        char *comma = strchr(p, ',');
-        if (!comma) return n;
-        *comma = '\0';
-        p = comma + 1;
-    }
-}
-
-static int find_field(char **fields, int n, const char *name)
-{
-    for (int i = 0; i < n; i++)
-        if (strcmp(fields[i], name) == 0) return i;
-    return -1;
-}
-
 /* The orientation R = Rz(yaw) Ry(pitch) Rx(roll) as a quaternion (w, x, y, z). */
 static void quat_from_euler(double roll, double pitch, double yaw, double q[4])
 {
@@ -146,75 +123,64 @@ static void quat_from_euler(double roll, double pitch, double yaw, double q[4])
 
 typedef struct columns {
     int t, p[3], q[4], euler[3];
-    double length_scale;   /* to m */
+    double time_scale, length_scale[3], angle_scale[3];   /* to SI */
 } columns;
 
-static int read_header(char *line, const char *path, columns *c, char *err, size_t errlen)
+/* trajectory.csv's columns, their units in its units row (or, older, in their names). */
+static int locate_columns(const rs_csv_cells *cells, const char *path, columns *c, char *err,
+                          size_t errlen)
 {
-    char *fields[MAX_FIELDS];
-    int n = split_fields(line, fields);
-    c->t = find_field(fields, n, "t_s");
     static const char *const axes[3] = {"x", "y", "z"};
-    c->length_scale = 1.0;
-    for (int a = 0; a < 3; a++) {
-        char metres[8], feet[8];
-        snprintf(metres, sizeof metres, "%s_m", axes[a]);
-        snprintf(feet, sizeof feet, "%s_ft", axes[a]);
-        c->p[a] = find_field(fields, n, metres);
-        if (c->p[a] < 0 && (c->p[a] = find_field(fields, n, feet)) >= 0) c->length_scale = FOOT;
-    }
-    if (c->t < 0 || c->p[0] < 0 || c->p[1] < 0 || c->p[2] < 0)
-        return rs_error(err, errlen, "%s: not a rollsim trajectory: the header lacks t_s and "
-                        "x_m, y_m, z_m (or x_ft, ...)", path);
     static const char *const q_names[4] = {"qw", "qx", "qy", "qz"};
-    static const char *const euler_names[3] = {"roll_deg", "pitch_deg", "yaw_deg"};
-    bool quaternion = true, euler = true;
-    for (int i = 0; i < 4; i++) quaternion &= (c->q[i] = find_field(fields, n, q_names[i])) >= 0;
+    static const char *const euler_names[3] = {"roll", "pitch", "yaw"};
+    c->t = rs_csv_unit_column(cells, "t", RS_DIM_TIME, &c->time_scale);
+    bool position = c->t >= 0, quaternion = true, euler = true;
+    for (int a = 0; a < 3; a++)
+        position &= (c->p[a] = rs_csv_unit_column(cells, axes[a], RS_DIM_LENGTH,
+                                                   &c->length_scale[a])) >= 0;
+    if (!position)
+        return rs_error(err, errlen, "%s: not a rollsim trajectory: the header lacks t, x, y, z "
+                        "with their units (s, m or ft; older files: t_s, x_m, ...)", path);
+    for (int i = 0; i < 4; i++) quaternion &= (c->q[i] = rs_csv_column(cells, q_names[i])) >= 0;
     for (int i = 0; i < 3; i++)
-        euler &= (c->euler[i] = find_field(fields, n, euler_names[i])) >= 0;
+        euler &= (c->euler[i] = rs_csv_unit_column(cells, euler_names[i], RS_DIM_ANGLE,
+                                                   &c->angle_scale[i])) >= 0;
     if (!quaternion) c->q[0] = -1;
     if (!quaternion && !euler)
-        return rs_error(err, errlen, "%s: the header has neither qw, qx, qy, qz nor roll_deg, "
-                        "pitch_deg, yaw_deg: no orientation", path);
+        return rs_error(err, errlen, "%s: the header has neither qw, qx, qy, qz nor roll, "
+                        "pitch, yaw: no orientation", path);
     return 0;
 }
 
-static int read_number(char **fields, int n, int column, double *value)
+static int read_row(const rs_csv_cells *cells, int row, const columns *c, trajectory *t,
+                    char *err, size_t errlen, const char *path)
 {
-    if (column >= n) return -1;
-    char *end;
-    *value = strtod(fields[column], &end);
-    return end != fields[column] && *end == '\0' && isfinite(*value) ? 0 : -1;
-}
-
-static int read_row(char *line, const columns *c, trajectory *t, char *err, size_t errlen,
-                    const char *path, int line_number)
-{
-    char *fields[MAX_FIELDS];
-    int n = split_fields(line, fields);
     double time = 0.0, p[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};
-    bool ok = read_number(fields, n, c->t, &time) == 0;
-    for (int a = 0; a < 3; a++) ok = ok && read_number(fields, n, c->p[a], &p[a]) == 0;
+    int status = rs_csv_number(cells, path, row, c->t, c->time_scale, &time, err, errlen);
+    for (int a = 0; a < 3 && status == 0; a++)
+        status = rs_csv_number(cells, path, row, c->p[a], c->length_scale[a], &p[a], err, errlen);
     if (c->q[0] >= 0) {
-        for (int i = 0; i < 4; i++) ok = ok && read_number(fields, n, c->q[i], &q[i]) == 0;
+        for (int i = 0; i < 4 && status == 0; i++)
+            status = rs_csv_number(cells, path, row, c->q[i], 1.0, &q[i], err, errlen);
     } else {
         double e[3];
-        for (int i = 0; i < 3; i++) ok = ok && read_number(fields, n, c->euler[i], &e[i]) == 0;
-        if (ok) quat_from_euler(e[0] / DEG, e[1] / DEG, e[2] / DEG, q);
+        for (int i = 0; i < 3 && status == 0; i++)
+            status = rs_csv_number(cells, path, row, c->euler[i], c->angle_scale[i], &e[i], err,
+                                   errlen);
+        if (status == 0) quat_from_euler(e[0], e[1], e[2], q);
     }
-    if (!ok)
-        return rs_error(err, errlen, "%s:%d: a field is missing or not a number", path,
-                        line_number);
+    if (status != 0) return -1;
+    int line_number = rs_csv_line(cells, row);
     double norm = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     if (fabs(norm - 1.0) > 1e-3)
         return rs_error(err, errlen, "%s:%d: the orientation qw..qz is not a unit quaternion "
                         "(norm %.6g)", path, line_number, norm);
     if (t->count > 0 && time < t->time[t->count - 1])
-        return rs_error(err, errlen, "%s:%d: t_s %.6f goes back from %.6f", path, line_number,
+        return rs_error(err, errlen, "%s:%d: t %.6f s goes back from %.6f s", path, line_number,
                         time, t->time[t->count - 1]);
     if (trajectory_grow(t) != 0) return rs_error(err, errlen, "%s: out of memory", path);
     t->time[t->count] = time;
-    for (int a = 0; a < 3; a++) t->position[t->count][a] = p[a] * c->length_scale;
+    for (int a = 0; a < 3; a++) t->position[t->count][a] = p[a];
     for (int i = 0; i < 4; i++) t->orientation[t->count][i] = q[i] / norm;
     t->count++;
     return 0;
@@ -223,23 +189,14 @@ static int read_row(char *line, const columns *c, trajectory *t, char *err, size
 static int read_trajectory(const char *path, trajectory *t, char *err, size_t errlen)
 {
     memset(t, 0, sizeof *t);
-    FILE *f = rs_open_regular_file(path, RS_MAX_CSV_BYTES, "RS_MAX_CSV_BYTES", err, errlen);
-    if (!f) return -1;
-    char *line = NULL;
-    size_t size = 0;
-    columns c = {.t = -1, .length_scale = 1.0};
-    int status = 0, line_number = 1;
-    if (getline(&line, &size, f) < 0)
-        status = rs_error(err, errlen, "%s: empty: no header", path);
-    else
-        status = read_header(line, path, &c, err, errlen);
-    while (status == 0 && getline(&line, &size, f) >= 0) {
-        line_number++;
-        if (line[strspn(line, " \t\r\n")] == '\0') continue;
-        status = read_row(line, &c, t, err, errlen, path, line_number);
-    }
-    free(line);
-    fclose(f);
+    rs_csv_cells cells;
+    if (rs_csv_read(path, &cells, err, errlen) != 0) return -1;
+    columns c;
+    int status = cells.rows > 0 ? locate_columns(&cells, path, &c, err, errlen)
+                                : rs_error(err, errlen, "%s: empty: no header", path);
+    for (int row = 1; status == 0 && row < cells.rows; row++)
+        status = read_row(&cells, row, &c, t, err, errlen, path);
+    rs_csv_free(&cells);
     if (status == 0 && t->count == 0) status = rs_error(err, errlen, "%s: no samples", path);
     if (status == 0) t->from_euler = c.q[0] < 0;
     if (status != 0) trajectory_free(t);
@@ -684,10 +641,13 @@ static int write_csv_anim(const char *path, const trajectory *t, rs_unit_system 
     if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
     FILE *f = file.stream;
     bool feet = units == RS_UNITS_US;
-    /* One header row, the units in the names, so that any CSV reader (pandas.read_csv, a
-     * spreadsheet) takes it as it is; the rotation order is fixed and stated in the help. */
+    /* The names the same in any unit system, the units in the row under them (csv_cells.h);
+     * the rotation order is fixed and stated in the help. */
     const char *length = feet ? "ft" : "m";
-    fprintf(f, "Time_s,X_%s,Y_%s,Z_%s,Roll_deg,Pitch_deg,Yaw_deg\n", length, length, length);
+    const rs_csv_heading headings[] = {{"Time", "s"},     {"X", length},     {"Y", length},
+                                       {"Z", length},     {"Roll", "deg"},   {"Pitch", "deg"},
+                                       {"Yaw", "deg"}};
+    rs_csv_write_headings(f, headings, sizeof headings / sizeof headings[0]);
     double roll = 0.0, yaw = 0.0;
     for (int i = 0; i < t->count; i++) {
         double R[9];

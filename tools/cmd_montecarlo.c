@@ -141,13 +141,9 @@ static int read_inputs(const rs_option_set *set, mc_inputs *in, FILE *err)
 static void write_header(FILE *out, const void *data)
 {
     const mc_inputs *in = data;
-    fprintf(out, "sample");
-    for (int k = 0; k < in->count; k++) {
-        if (in->unit[k][0]) fprintf(out, ",%s[%s]", in->key[k], in->unit[k]);
-        else fprintf(out, ",%s", in->key[k]);
-    }
-    rs_write_outcome_header(out);
-    fprintf(out, "\n");
+    rs_csv_heading inputs[MAX_INPUTS + 1] = {{"sample", "1"}};
+    for (int k = 0; k < in->count; k++) inputs[k + 1] = rs_batch_input_heading(in->key[k], in->unit[k]);
+    rs_write_batch_header(out, inputs, in->count + 1);
 }
 
 static void write_inputs(FILE *out, const void *data, long sample)

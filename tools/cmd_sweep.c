@@ -131,13 +131,10 @@ static int read_grid(const rs_option_set *set, sweep_grid *g, FILE *err)
 static void write_header(FILE *out, const void *data)
 {
     const sweep_grid *g = data;
-    for (int v = 0; v < g->count; v++) {
-        fprintf(out, v ? "," : "");
-        if (g->vary[v].unit[0]) fprintf(out, "%s[%s]", g->vary[v].key, g->vary[v].unit);
-        else fprintf(out, "%s", g->vary[v].key);
-    }
-    rs_write_outcome_header(out);
-    fprintf(out, "\n");
+    rs_csv_heading inputs[MAX_VARIES];
+    for (int v = 0; v < g->count; v++)
+        inputs[v] = rs_batch_input_heading(g->vary[v].key, g->vary[v].unit);
+    rs_write_batch_header(out, inputs, g->count);
 }
 
 static void write_inputs(FILE *out, const void *data, long row)

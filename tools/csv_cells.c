@@ -65,7 +65,9 @@ static void on_row_end(int terminator, void *data)
 
 int rs_csv_read(const char *path, rs_csv_cells *cells, char *err, size_t errlen)
 {
-    return rs_csv_read_delimited(path, ',', cells, err, errlen);
+    if (rs_csv_read_delimited(path, ',', cells, err, errlen) != 0) return -1;
+    rs_csv_take_units_row(cells);
+    return 0;
 }
 
 int rs_csv_read_delimited(const char *path, char delimiter, rs_csv_cells *cells, char *err,
@@ -156,10 +158,114 @@ void rs_csv_free(rs_csv_cells *cells)
         for (int c = 0; c < cells->widths[r]; c++) free(cells->cells[r][c]);
         free(cells->cells[r]);
     }
+    for (int c = 0; c < cells->units_width; c++) free(cells->units[c]);
+    free(cells->units);
     free(cells->cells);
     free(cells->widths);
     *cells = (rs_csv_cells){0};
 }
+
+/* ---- the units row ------------------------------------------------------------------------ */
+
+static void write_heading_row(FILE *out, const rs_csv_heading *const *lists, const int *counts,
+                              int list_count, bool units)
+{
+    bool first = true;
+    for (int l = 0; l < list_count; l++)
+        for (int c = 0; c < counts[l]; c++, first = false)
+            fprintf(out, "%s%s", first ? "" : ",", units ? lists[l][c].unit : lists[l][c].name);
+    fputc('\n', out);
+}
+
+void rs_csv_write_heading_lists(FILE *out, const rs_csv_heading *const *lists,
+                                const int *counts, int list_count)
+{
+    write_heading_row(out, lists, counts, list_count, false);
+    write_heading_row(out, lists, counts, list_count, true);
+}
+
+void rs_csv_write_headings(FILE *out, const rs_csv_heading *columns, int count)
+{
+    rs_csv_write_heading_lists(out, &columns, &count, 1);
+}
+
+const char *rs_csv_unit_symbol(const char *cell, char *buffer, size_t size)
+{
+    size_t n = strlen(cell);
+    if (n >= 2 && ((cell[0] == '[' && cell[n - 1] == ']') || (cell[0] == '(' && cell[n - 1] == ')')))
+        snprintf(buffer, size, "%.*s", (int)(n - 2), cell + 1);
+    else
+        snprintf(buffer, size, "%s", cell);
+    if (strcmp(buffer, "\xc2\xb0") == 0 || strcmp(buffer, "degrees") == 0)
+        snprintf(buffer, size, "deg");
+    return buffer;
+}
+
+/* A symbol of a unit of some dimension. */
+static bool is_unit_symbol(const char *symbol)
+{
+    double scale;
+    for (int d = RS_DIM_NONE + 1; d < RS_DIM_COUNT; d++)
+        if (rs_unit_scale(symbol, (rs_dimension)d, &scale) == 0) return true;
+    return false;
+}
+
+/* "N s", "lbf s": an impulse, its SI scale. */
+static int impulse_scale(const char *symbol, double *scale)
+{
+    char force[32];
+    size_t n = strlen(symbol);
+    if (n < 3 || n - 2 >= sizeof force || strcmp(symbol + n - 2, " s") != 0) return -1;
+    snprintf(force, sizeof force, "%.*s", (int)(n - 2), symbol);
+    return rs_unit_scale(force, RS_DIM_FORCE, scale);
+}
+
+/* A cell of a units row; *dimensional set when it names a unit, not "1" or "%". */
+static bool unit_cell(const char *cell, bool *dimensional)
+{
+    char symbol[32];
+    double scale;
+    rs_csv_unit_symbol(cell, symbol, sizeof symbol);
+    *dimensional = is_unit_symbol(symbol) || impulse_scale(symbol, &scale) == 0;
+    return *dimensional || strcmp(symbol, "1") == 0 || strcmp(symbol, "%") == 0;
+}
+
+bool rs_csv_is_unit_cell(const char *cell)
+{
+    bool dimensional;
+    return unit_cell(cell, &dimensional);
+}
+
+int rs_csv_take_units_row(rs_csv_cells *cells)
+{
+    if (cells->units || cells->rows < 2) return 0;
+    int dimensional = 0;
+    for (int c = 0; c < cells->widths[1]; c++) {
+        bool named;
+        if (!cells->cells[1][c]) continue;
+        if (!unit_cell(cells->cells[1][c], &named)) return 0;
+        dimensional += named;
+    }
+    if (dimensional == 0) return 0;
+    cells->units = cells->cells[1];
+    cells->units_width = cells->widths[1];
+    memmove(cells->cells + 1, cells->cells + 2, (size_t)(cells->rows - 2) * sizeof *cells->cells);
+    memmove(cells->widths + 1, cells->widths + 2, (size_t)(cells->rows - 2) * sizeof *cells->widths);
+    cells->rows--;
+    return 1;
+}
+
+const char *rs_csv_unit(const rs_csv_cells *cells, int column)
+{
+    return column >= 0 && column < cells->units_width ? cells->units[column] : NULL;
+}
+
+int rs_csv_line(const rs_csv_cells *cells, int row)
+{
+    return row + 1 + cells->lines_above + (row > 0 && cells->units ? 1 : 0);
+}
+
+int rs_csv_units_line(const rs_csv_cells *cells) { return rs_csv_line(cells, 0) + 1; }
 
 const char *rs_csv_text(const rs_csv_cells *cells, int row, int column)
 {
@@ -181,7 +287,7 @@ static const struct { const char *word, *symbol; } k_column_units[] = {
     {"degps", "deg/s"}, {"radps", "rad/s"}, {"deg", "deg"}, {"rad", "rad"},
     {"in", "in"}, {"ft", "ft"}, {"m", "m"}, {"cm", "cm"}, {"mm", "mm"},
     {"lb", "lb"}, {"kg", "kg"}, {"N", "N"}, {"s", "s"}, {"ms", "ms"},
-    {"ftlb", "ft-lb"}, {"J", "J"},
+    {"ftlb", "ft-lb"}, {"J", "J"}, {"g", "g"},
 };
 
 int rs_csv_unit_scale(const char *word, rs_dimension dim, double *scale)
@@ -192,10 +298,41 @@ int rs_csv_unit_scale(const char *word, rs_dimension dim, double *scale)
     return -1;
 }
 
+/* The column called base whose units row gives a unit the scale function takes. */
+static int stated_unit_column(const rs_csv_cells *cells, const char *base, rs_dimension dim,
+                              bool impulse, double *scale)
+{
+    int c = rs_csv_column(cells, base);
+    const char *unit = rs_csv_unit(cells, c);
+    if (!unit) return -1;
+    char symbol[32];
+    rs_csv_unit_symbol(unit, symbol, sizeof symbol);
+    int status = impulse ? impulse_scale(symbol, scale) : rs_unit_scale(symbol, dim, scale);
+    return status == 0 ? c : -1;
+}
+
+int rs_csv_impulse_column(const rs_csv_cells *cells, const char *base, double *scale)
+{
+    int c = stated_unit_column(cells, base, RS_DIM_FORCE, true, scale);
+    if (c >= 0) return c;
+    static const struct { const char *word, *force; } words[] = {{"Ns", "N"}, {"lbfs", "lbf"}};
+    for (size_t w = 0; w < sizeof words / sizeof words[0]; w++) {
+        char name[128];
+        snprintf(name, sizeof name, "%s_%s", base, words[w].word);
+        if ((c = rs_csv_column(cells, name)) >= 0) {
+            rs_unit_scale(words[w].force, RS_DIM_FORCE, scale);
+            return c;
+        }
+    }
+    return -1;
+}
+
 int rs_csv_unit_column(const rs_csv_cells *cells, const char *base, rs_dimension dim,
                        double *scale)
 {
     if (cells->rows < 1) return -1;
+    int stated = dim == RS_DIM_NONE ? -1 : stated_unit_column(cells, base, dim, false, scale);
+    if (stated >= 0) return stated;
     size_t length = strlen(base);
     for (int c = 0; c < cells->widths[0]; c++) {
         const char *name = cells->cells[0][c];
@@ -221,7 +358,7 @@ int rs_csv_number(const rs_csv_cells *cells, const char *path, int row, int colu
     double v = text ? strtod(text, &end) : NAN;
     if (!text || end == text || *end != '\0' || !isfinite(v))
         return rs_error(err, errlen, "%s: line %d: column '%s': '%s' is not a finite number",
-                        path, row + 1, cells->cells[0][column], text ? text : "");
+                        path, rs_csv_line(cells, row), cells->cells[0][column], text ? text : "");
     *value = v * scale;
     return 0;
 }

@@ -17,7 +17,7 @@ typedef struct row_reader {
     int failed;
 } row_reader;
 
-/* The number in column base_UNIT of this row, in SI. A missing required column or a cell that
+/* The number in column base (its unit in the units row, or base_UNIT) of this row, in SI. A missing required column or a cell that
  * is not a finite number fails the reader with a message; an optional missing column gives NAN. */
 static double cell(row_reader *rd, const char *base, rs_dimension dim, bool required)
 {
@@ -26,8 +26,9 @@ static double cell(row_reader *rd, const char *base, rs_dimension dim, bool requ
     int c = rs_csv_unit_column(rd->t, base, dim, &scale);
     if (c < 0) {
         if (required) {
-            snprintf(rd->err, rd->errlen, "%s: line 1: no column '%s_UNIT' with %s %s unit "
-                     "(e.g. %s)", rd->path, base, rs_dimension_article(dim), rs_dimension_name(dim), rs_dimension_units(dim));
+            snprintf(rd->err, rd->errlen, "%s: line 1: no column '%s' with %s %s unit (e.g. %s) "
+                     "in the units row, or '%s_UNIT'", rd->path, base, rs_dimension_article(dim),
+                     rs_dimension_name(dim), rs_dimension_units(dim), base);
             rd->failed = 1;
         }
         return NAN;
@@ -71,7 +72,7 @@ static void read_row(row_reader *rd, rs_impact_row *row)
 {
     char number[16];
     snprintf(number, sizeof number, "%d", rd->row);
-    *row = (rs_impact_row){.line = rd->row + 1};
+    *row = (rs_impact_row){.line = rs_csv_line(rd->t, rd->row)};
     text_cell(rd, "impact", row->label, sizeof row->label, number);
     text_cell(rd, "part", row->part, sizeof row->part, "");
     row->body.mass = body_mass(rd);

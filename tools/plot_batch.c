@@ -20,7 +20,7 @@ static const outcome_def outcome_defs[] = {
     {"travel_distance", "travel_distance", "travel distance (release to rest)", RS_PQ_DISTANCE},
     {"duration", "duration", "duration (trip to rest)", RS_PQ_TIME},
     {"trip_speed", "trip_speed", "trip speed", RS_PQ_SPEED},
-    {"average_deceleration", "average_deceleration_g", "average deceleration", RS_PQ_GS},
+    {"average_deceleration", "average_deceleration", "average deceleration", RS_PQ_GS},
     {"peak_roll_rate", "peak_roll_rate", "peak roll rate", RS_PQ_RATE},
     {"impact_count", "impact_count", "impacts", RS_PQ_COUNT},
 };
@@ -31,7 +31,7 @@ static const outcome_def *find_outcome(const char *name)
     for (int i = 0; i < OUTCOME_DEFS; i++) {
         const outcome_def *d = &outcome_defs[i];
         size_t n = strlen(d->name);
-        /* "roll_distance" or the column's own name "roll_distance_m". */
+        /* "roll_distance", or an older file's column name "roll_distance_m". */
         if (strcmp(name, d->name) == 0 || strcmp(name, d->base) == 0 ||
             (strncmp(name, d->name, n) == 0 && name[n] == '_' && strchr(name + n + 1, '_') == NULL))
             return d;
@@ -76,8 +76,7 @@ static int read_outcome(batch *b, const outcome_def *d, FILE *err)
     }
     b->outcome_count++;
     char message[4400];
-    rs_plot_quantity read_as = d->q == RS_PQ_GS || d->q == RS_PQ_COUNT ? RS_PQ_NONE : d->q;
-    if (rs_plot_table_numbers(b->t, d->base, read_as, true, c->values, message,
+    if (rs_plot_table_numbers(b->t, d->base, d->q, true, c->values, message,
                               sizeof message) != 0) {
         fprintf(err, "rollsim plot: %s\n", message);
         return -1;
@@ -86,7 +85,7 @@ static int read_outcome(batch *b, const outcome_def *d, FILE *err)
         if (!b->ok[r]) c->values[r] = NAN;
         else if (!isfinite(c->values[r])) {
             fprintf(err, "rollsim plot: %s: line %d: an ok run without its %s\n", b->t->path,
-                    r + 2, d->base);
+                    rs_plot_table_line(b->t, r + 1), d->base);
             return -1;
         }
         c->values[r] = rs_plot_value(c->values[r], d->q, b->s->units);
@@ -118,7 +117,7 @@ static int read_batch(const rs_plot_table *t, const rs_plot_settings *s,
         b->ok_count += b->ok[r];
         if (!text || (!b->ok[r] && strcmp(text, "failed") != 0)) {
             fprintf(err, "rollsim plot: %s: line %d: status '%s', expected ok or failed\n",
-                    t->path, r + 2, text ? text : "");
+                    t->path, rs_plot_table_line(t, r + 1), text ? text : "");
             return -1;
         }
     }
@@ -149,12 +148,14 @@ static bool dimensionless_key(const char *key)
     return strcmp(leaf, "e") == 0 || strcmp(leaf, "mu") == 0;
 }
 
-/* "launch.speed[mph]" -> "launch.speed [mph]"; a dimensionless key as it is; another key swept
- * in bare numbers, which rollsim reads as SI, "vehicle.template.track [SI]". */
-void rs_plot_varied_label(const char *header, char *out, size_t size)
+/* "launch.speed" over "mph" (or an older file's "launch.speed[mph]") -> "launch.speed [mph]";
+ * a dimensionless key as it is; another key swept in bare numbers, which rollsim reads as SI,
+ * "vehicle.template.track [SI]". */
+void rs_plot_varied_label(const char *header, const char *unit, char *out, size_t size)
 {
     const char *open = strchr(header, '[');
-    if (open && open != header) snprintf(out, size, "%.*s %s", (int)(open - header), header, open);
+    if (unit && strcmp(unit, "1") != 0) snprintf(out, size, "%s [%s]", header, unit);
+    else if (open && open != header) snprintf(out, size, "%.*s %s", (int)(open - header), header, open);
     else if (dimensionless_key(header)) snprintf(out, size, "%s", header);
     else snprintf(out, size, "%s [SI]", header);
 }
@@ -445,7 +446,8 @@ int rs_plot_sweep(const rs_plot_table *t, const rs_plot_settings *s, FILE *err)
     int status = read_batch(t, s, names, &b, err);
     b.varied = varied;
     for (int v = 0; status == 0 && v < varied; v++) {
-        rs_plot_varied_label(t->cells[0][v], b.varied_label[v], sizeof b.varied_label[v]);
+        rs_plot_varied_label(t->cells[0][v], v < t->units_width ? t->units[v] : NULL,
+                             b.varied_label[v], sizeof b.varied_label[v]);
         b.x[v] = malloc((size_t)b.rows * sizeof *b.x[v]);
         char message[4400];
         if (!b.x[v]) {

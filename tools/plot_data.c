@@ -64,7 +64,8 @@ void rs_plot_label(char *out, size_t size, const char *name, rs_plot_quantity q,
 /* The table's cells as tools/csv_cells.c holds them (the same arrays, not a copy). */
 static rs_csv_cells table_cells(const rs_plot_table *t)
 {
-    return (rs_csv_cells){.cells = t->cells, .widths = t->widths, .rows = t->rows};
+    return (rs_csv_cells){.cells = t->cells, .widths = t->widths, .rows = t->rows,
+                          .units = t->units, .units_width = t->units_width};
 }
 
 int rs_plot_table_read(const char *path, rs_plot_table *t, char *err, size_t errlen)
@@ -86,6 +87,8 @@ int rs_plot_table_read(const char *path, rs_plot_table *t, char *err, size_t err
     t->cells = cells.cells;
     t->widths = cells.widths;
     t->rows = cells.rows;
+    t->units = cells.units;
+    t->units_width = cells.units_width;
     return 0;
 }
 
@@ -96,6 +99,8 @@ void rs_plot_table_free(rs_plot_table *t)
     t->cells = NULL;
     t->widths = NULL;
     t->rows = 0;
+    t->units = NULL;
+    t->units_width = 0;
 }
 
 int rs_plot_table_column(const rs_plot_table *t, const char *name)
@@ -104,59 +109,48 @@ int rs_plot_table_column(const rs_plot_table *t, const char *name)
     return rs_csv_column(&cells, name);
 }
 
+int rs_plot_table_line(const rs_plot_table *t, int row)
+{
+    rs_csv_cells cells = table_cells(t);
+    return rs_csv_line(&cells, row);
+}
+
 const char *rs_plot_table_text(const rs_plot_table *t, int row, int column)
 {
     rs_csv_cells cells = table_cells(t);
     return rs_csv_text(&cells, row, column);
 }
 
-/* The unit words a column name may end in, per kind, with SI per unit. */
-typedef struct column_unit {
-    rs_plot_quantity q;
-    const char *suffix;
-    double scale;
-} column_unit;
-
-static const column_unit column_units[] = {
-    {RS_PQ_DISTANCE, "m", 1.0}, {RS_PQ_DISTANCE, "ft", FOOT}, {RS_PQ_DISTANCE, "in", 0.0254},
-    {RS_PQ_SPEED, "mps", 1.0}, {RS_PQ_SPEED, "mph", MILE_PER_HOUR},
-    {RS_PQ_SPEED, "kmh", 1.0 / 3.6}, {RS_PQ_SPEED, "fps", FOOT},
-    {RS_PQ_TIME, "s", 1.0}, {RS_PQ_ANGLE, "deg", M_PI / 180.0},
-    {RS_PQ_RATE, "degps", M_PI / 180.0},
-    {RS_PQ_IMPULSE, "Ns", 1.0}, {RS_PQ_IMPULSE, "lbfs", POUND_FORCE},
-    {RS_PQ_ENERGY, "J", 1.0}, {RS_PQ_ENERGY, "ftlb", FOOT_POUND},
-};
-
+/* The column of a quantity (tools/csv_cells.c reads its unit), its scale to SI (to g for
+ * RS_PQ_GS). */
 static int unit_column(const rs_plot_table *t, const char *base, rs_plot_quantity q,
                        double *scale)
 {
-    if (q == RS_PQ_NONE || q == RS_PQ_COUNT || q == RS_PQ_GS) {
-        *scale = 1.0;
-        return rs_plot_table_column(t, base);
-    }
-    for (size_t u = 0; u < sizeof column_units / sizeof *column_units; u++) {
-        if (column_units[u].q != q) continue;
-        char name[128];
-        snprintf(name, sizeof name, "%s_%s", base, column_units[u].suffix);
-        int c = rs_plot_table_column(t, name);
-        if (c >= 0) {
-            *scale = column_units[u].scale;
-            return c;
-        }
-    }
-    return -1;
+    static const rs_dimension dimensions[] = {
+        [RS_PQ_DISTANCE] = RS_DIM_LENGTH, [RS_PQ_SPEED] = RS_DIM_SPEED,
+        [RS_PQ_TIME] = RS_DIM_TIME,       [RS_PQ_ANGLE] = RS_DIM_ANGLE,
+        [RS_PQ_RATE] = RS_DIM_ANGULAR_RATE, [RS_PQ_ENERGY] = RS_DIM_ENERGY,
+        [RS_PQ_GS] = RS_DIM_ACCELERATION};
+    rs_csv_cells cells = table_cells(t);
+    *scale = 1.0;
+    if (q == RS_PQ_IMPULSE) return rs_csv_impulse_column(&cells, base, scale);
+    if (q == RS_PQ_NONE || q == RS_PQ_COUNT) return rs_csv_column(&cells, base);
+    int c = rs_csv_unit_column(&cells, base, dimensions[q], scale);
+    if (q == RS_PQ_GS) *scale /= RS_STANDARD_GRAVITY;
+    return c;
 }
 
 static const char *unit_examples(rs_plot_quantity q)
 {
     switch (q) {
-    case RS_PQ_DISTANCE: return "_m' (or _ft";
-    case RS_PQ_SPEED: return "_mps' (or _mph";
-    case RS_PQ_TIME: return "_s' (in seconds";
-    case RS_PQ_ANGLE: return "_deg' (in degrees";
-    case RS_PQ_RATE: return "_degps' (in deg/s";
-    case RS_PQ_IMPULSE: return "_Ns' (or _lbfs";
-    case RS_PQ_ENERGY: return "_J' (or _ftlb";
+    case RS_PQ_DISTANCE: return "m or ft";
+    case RS_PQ_SPEED: return "m/s or mph";
+    case RS_PQ_TIME: return "s";
+    case RS_PQ_ANGLE: return "deg";
+    case RS_PQ_RATE: return "deg/s";
+    case RS_PQ_IMPULSE: return "N s or lbf s";
+    case RS_PQ_ENERGY: return "J or ft-lb";
+    case RS_PQ_GS: return "g";
     default: return "";
     }
 }
@@ -168,8 +162,11 @@ int rs_plot_table_numbers(const rs_plot_table *t, const char *base, rs_plot_quan
     int c = unit_column(t, base, q, &scale);
     if (c < 0) {
         const char *unit = unit_examples(q);
-        snprintf(err, errlen, "%s: line 1: no column '%s%s%s", t->path, base, unit,
-                 unit[0] ? ")" : "'");
+        if (unit[0])
+            snprintf(err, errlen, "%s: line 1: no column '%s' with its unit (%s) in the units "
+                     "row", t->path, base, unit);
+        else
+            snprintf(err, errlen, "%s: line 1: no column '%s'", t->path, base);
         return -1;
     }
     for (int r = 1; r < t->rows; r++) {
@@ -182,7 +179,7 @@ int rs_plot_table_numbers(const rs_plot_table *t, const char *base, rs_plot_quan
         double v = text ? strtod(text, &end) : NAN;
         if (!text || end == text || *end != '\0' || !isfinite(v)) {
             snprintf(err, errlen, "%s: line %d: column '%s': '%s' is not a finite number",
-                     t->path, r + 1, t->cells[0][c], text ? text : "");
+                     t->path, rs_plot_table_line(t, r), t->cells[0][c], text ? text : "");
             return -1;
         }
         values[r - 1] = v * scale;
@@ -194,7 +191,8 @@ rs_plot_csv_kind rs_plot_csv_kind_of(const rs_plot_table *t)
 {
     if (t->rows < 1 || t->widths[0] < 1 || !t->cells[0][0]) return RS_CSV_OTHER;
     const char *first = t->cells[0][0];
-    if (strcmp(first, "t_s") == 0) return RS_CSV_TRAJECTORY;
+    if (strcmp(first, "t_s") == 0 || (strcmp(first, "t") == 0 && rs_plot_table_column(t, "roll") >= 0))
+        return RS_CSV_TRAJECTORY;
     int status = rs_plot_table_column(t, "status");
     if (status < 0 || rs_plot_table_column(t, "quarter_turns") < 0) return RS_CSV_OTHER;
     if (strcmp(first, "sample") == 0) return status >= 1 ? RS_CSV_MONTECARLO : RS_CSV_OTHER;

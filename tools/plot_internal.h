@@ -47,10 +47,11 @@ typedef enum rs_plot_quantity {
 double rs_plot_value(double si, rs_plot_quantity q, rs_unit_system units);
 /* "m", "mph", "deg/s", ... (PLplot text); "" for RS_PQ_NONE and RS_PQ_COUNT. */
 const char *rs_plot_unit(rs_plot_quantity q, rs_unit_system units);
-/* A sweep CSV's varied column as an axis label: "launch.speed[mph]" -> "launch.speed [mph]";
- * a dimensionless key (friction, restitution, ratios, fractions) bare; any other key swept in
+/* A sweep CSV's varied column as an axis label: "launch.speed" with the unit "mph" (its units
+ * row's cell, or NULL; an older file's "launch.speed[mph]") -> "launch.speed [mph]"; a
+ * dimensionless key (friction, restitution, ratios, fractions) bare; any other key swept in
  * bare numbers "KEY [SI]". */
-void rs_plot_varied_label(const char *header, char *out, size_t size);
+void rs_plot_varied_label(const char *header, const char *unit, char *out, size_t size);
 /* "name [unit]", or "name" without a unit. */
 void rs_plot_label(char *out, size_t size, const char *name, rs_plot_quantity q,
                    rs_unit_system units);
@@ -62,6 +63,8 @@ typedef struct rs_plot_table {
     char ***cells;             /* cells[row][column]; row 0 the header; an empty cell NULL */
     int *widths;
     int rows;
+    char **units;              /* the units row, taken out of the rows (csv_cells.h), or NULL */
+    int units_width;
 } rs_plot_table;
 
 /* Reads the whole file (libcsv, strict). 0, or -1 with err naming the file and line. */
@@ -69,13 +72,17 @@ int rs_plot_table_read(const char *path, rs_plot_table *table, char *err, size_t
 void rs_plot_table_free(rs_plot_table *table);
 /* The column whose header is exactly name, or -1. */
 int rs_plot_table_column(const rs_plot_table *table, const char *name);
+/* The file line of a row (row 0 the header; a units row counted). */
+int rs_plot_table_line(const rs_plot_table *table, int row);
 /* The cell's text, NULL when empty or absent. row >= 1. */
 const char *rs_plot_table_text(const rs_plot_table *table, int row, int column);
 
-/* Reads a column of numbers "base_UNIT" (x_m, x_ft, vx_mps, vx_mph, pz_Ns, pz_lbfs, ...) of
- * the given kind into SI, one per data row (values[row - 1]). Kinds: RS_PQ_DISTANCE, SPEED,
- * TIME, ANGLE (deg), RATE (degps), IMPULSE, NONE (the column is base itself). -1 and err if the
- * column is missing or a cell is not a finite number (empty cells too, unless optional: NAN). */
+/* Reads the column of numbers `base` of the given kind, its unit in the units row (x over m or
+ * ft, vx over m/s or mph, pz over N s or lbf s) or, in older files, in its name (x_m, vx_mph,
+ * pz_Ns), into SI, one per data row (values[row - 1]); RS_PQ_GS stays in g. Kinds:
+ * RS_PQ_DISTANCE, SPEED, TIME, ANGLE, RATE, IMPULSE, ENERGY, GS, NONE and COUNT (the column is
+ * base itself). -1 and err if the column is missing or a cell is not a finite number (empty
+ * cells too, unless optional: NAN). */
 int rs_plot_table_numbers(const rs_plot_table *table, const char *base, rs_plot_quantity q,
                           bool optional_cells, double *values, char *err, size_t errlen);
 

@@ -712,13 +712,10 @@ int rs_write_robustness_csv(const char *path, const rs_neighbourhood *hood,
     rs_atomic_file file;
     if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
     FILE *f = file.stream;
-    fprintf(f, "neighbour");
-    for (int k = 0; k < hood->count; k++) {
-        if (hood->input[k].unit[0]) fprintf(f, ",%s[%s]", hood->input[k].key, hood->input[k].unit);
-        else fprintf(f, ",%s", hood->input[k].key);
-    }
-    rs_write_outcome_header(f);
-    fprintf(f, "\n");
+    rs_csv_heading inputs[RS_ROBUSTNESS_MAX_INPUTS + 1] = {{"neighbour", "1"}};
+    for (int k = 0; k < hood->count; k++)
+        inputs[k + 1] = rs_batch_input_heading(hood->input[k].key, hood->input[k].unit);
+    rs_write_batch_header(f, inputs, hood->count + 1);
     for (long i = 0; i < n; i++) {
         fprintf(f, "%ld", i);
         for (int k = 0; k < hood->count; k++) fprintf(f, ",%.12g", rs_neighbour_value(hood, i, k));

@@ -9,6 +9,7 @@
 
 #include "sim/base/vec3.h"
 #include "tools/atomic_file.h"
+#include "tools/csv_cells.h"
 #include "tools/report.h"
 
 #define DEG (180.0 / M_PI)
@@ -329,9 +330,14 @@ int rs_write_trajectory_csv(const char *path, const rs_run *run, rs_unit_system 
     rs_atomic_file file;
     if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
     FILE *f = file.stream;
-    const char *d = u == RS_UNITS_US ? "ft" : "m", *v = u == RS_UNITS_US ? "mph" : "mps";
-    fprintf(f, "t_s,x_%s,y_%s,z_%s,roll_deg,pitch_deg,yaw_deg,qw,qx,qy,qz,vx_%s,vy_%s,vz_%s,"
-               "roll_rate_degps,pitch_rate_degps,yaw_rate_degps,impact\n", d, d, d, v, v, v);
+    const char *d = distance_unit(u), *v = rs_output_unit(RS_DIM_SPEED, u);
+    const rs_csv_heading columns[] = {
+        {"t", "s"},          {"x", d},           {"y", d},           {"z", d},
+        {"roll", "deg"},     {"pitch", "deg"},   {"yaw", "deg"},     {"qw", "1"},
+        {"qx", "1"},         {"qy", "1"},        {"qz", "1"},        {"vx", v},
+        {"vy", v},           {"vz", v},          {"roll_rate", "deg/s"},
+        {"pitch_rate", "deg/s"}, {"yaw_rate", "deg/s"}, {"impact", "1"}};
+    rs_csv_write_headings(f, columns, sizeof columns / sizeof columns[0]);
     for (int i = 0; i < run->sample_count; i++) {
         const rs_trajectory_sample *s = &run->samples[i];
         fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.9f,%.9f,%.9f,%.9f,%.5f,%.5f,%.5f,%.4f,%.4f,"
@@ -366,15 +372,22 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
     rs_atomic_file file;
     if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
     FILE *f = file.stream;
-    const char *v = u == RS_UNITS_US ? "mph" : "mps", *l = u == RS_UNITS_US ? "in" : "m";
-    const char *e = u == RS_UNITS_US ? "ftlb" : "J", *m = u == RS_UNITS_US ? "weight_lb" : "mass_kg";
-    const char *p = u == RS_UNITS_US ? "lbfs" : "Ns", *x = u == RS_UNITS_US ? "ft" : "m";
-    fprintf(f, "impact,time_s,part,kind,surface,roll_deg,%s,k_roll_%s,vy_i_%s,vz_i_%s,w_i_degps,"
-               "phi_deg,r_%s,e,mu,mu_available,mu_critical,dt_s,dvy_%s,dvz_%s,dw_degps,"
-               "vzc_i_%s,vzc_f_%s,vyc_i_%s,vyc_f_%s,pz_%s,py_%s,de_%s,de_pct,de_applied_%s,"
-               "cx_%s,cy_%s,cz_%s,net_dvy_%s,net_dvz_%s,net_dw_degps,undisturbed,region,"
-               "bottomed_s,bottomed_part,arrests\n",
-            m, l, v, v, l, v, v, v, v, v, v, p, p, e, e, x, x, x, v, v);
+    const char *v = rs_output_unit(RS_DIM_SPEED, u), *l = rs_output_unit(RS_DIM_LENGTH, u);
+    const char *e = rs_output_unit(RS_DIM_ENERGY, u), *m = rs_output_unit(RS_DIM_MASS, u);
+    const char *p = u == RS_UNITS_US ? "lbf s" : "N s", *x = distance_unit(u);
+    const rs_csv_heading columns[] = {
+        {"impact", "1"},      {"time", "s"},        {"part", ""},         {"kind", ""},
+        {"surface", ""},      {"roll", "deg"},      {"mass", m},          {"k_roll", l},
+        {"vy_i", v},          {"vz_i", v},          {"w_i", "deg/s"},     {"phi", "deg"},
+        {"r", l},             {"e", "1"},           {"mu", "1"},          {"mu_available", "1"},
+        {"mu_critical", "1"}, {"dt", "s"},          {"dvy", v},           {"dvz", v},
+        {"dw", "deg/s"},      {"vzc_i", v},         {"vzc_f", v},         {"vyc_i", v},
+        {"vyc_f", v},         {"pz", p},            {"py", p},            {"de", e},
+        {"de_share", "%"},    {"de_applied", e},    {"cx", x},            {"cy", x},
+        {"cz", x},            {"net_dvy", v},       {"net_dvz", v},       {"net_dw", "deg/s"},
+        {"undisturbed", "1"}, {"region", ""},       {"bottomed", "s"},    {"bottomed_part", ""},
+        {"arrests", "1"}};
+    rs_csv_write_headings(f, columns, sizeof columns / sizeof columns[0]);
     for (int i = 0; i < run->impact_count; i++) {
         const rs_impact_record *r = &run->impacts[i];
         const rs_impact_def *d = &r->model;
