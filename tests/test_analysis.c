@@ -883,9 +883,9 @@ static void test_reads_a_tracked_csv(void **state)
                                         "time,cx,cy,cz,phi,theta,psi", "--input-units",
                                         "s,ft,deg", "--impact", "0.5:0.7s", "--csv", NULL});
     if (run.status != RS_EXIT_OK) fail_msg("status %d: %s", run.status, run.err);
-    assert_contains(run.out, "impact,window_start_s,window_end_s,pre_s,post_s,dt_s");
-    assert_contains(run.out, "vy_i_mps,vy_i_unc_mps");
-    char *row = strchr(run.out, '\n') + 1;
+    assert_contains(run.out, "impact,window_start,window_end,pre,post,dt,");
+    assert_contains(run.out, "\n1,s,s,s,s,s,1,1,m/s,m/s,m/s,m/s,deg/s,deg/s,");   /* the units */
+    char *row = strchr(strchr(run.out, '\n') + 1, '\n') + 1;
     /* 1,0.5,0.7,0.46,0.74,0.28,...: in flight, dVz is gravity's over the 0.28 s span. */
     assert_contains(row, "1,0.5,0.7,0.46,0.74,0.28,");
     double values[20];

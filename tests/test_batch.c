@@ -112,6 +112,7 @@ static int column(const csv_row *header, const char *name)
 /* A parsed CSV file: its header and rows (heap; free_table). */
 typedef struct table {
     csv_row header;
+    csv_row units;             /* the units row under the header */
     int rows;
     csv_row *row;
 } table;
@@ -122,12 +123,13 @@ static table read_table(const char *path)
     char **lines = malloc(MAX_LINES * sizeof *lines);
     assert_non_null(lines);
     int n = split_lines(text, lines);
-    assert_true(n >= 1);
-    table t = {.rows = n - 1};
+    assert_true(n >= 2);
+    table t = {.rows = n - 2};
     split_fields(lines[0], &t.header);
-    t.row = calloc((size_t)(n > 1 ? n - 1 : 1), sizeof *t.row);
+    split_fields(lines[1], &t.units);
+    t.row = calloc((size_t)(n > 2 ? n - 2 : 1), sizeof *t.row);
     assert_non_null(t.row);
-    for (int i = 1; i < n; i++) split_fields(lines[i], &t.row[i - 1]);
+    for (int i = 2; i < n; i++) split_fields(lines[i], &t.row[i - 2]);
     free(lines);
     free(text);
     return t;
@@ -172,22 +174,18 @@ static separate_run simulate(const char *const *sets, int n)
     return r;
 }
 
-/* Every row of a sweep or Monte Carlo CSV, with `keys` varied columns ("key" or "key[unit]")
- * from column `first` on, is an ok run that rs_scenario_load + rs_simulate of the row's values,
- * as printed, reproduce: the same state hash and quarter-turns. */
+/* Every row of a sweep or Monte Carlo CSV, with `keys` varied columns (the key over its unit,
+ * "1" for none) from column `first` on, is an ok run that rs_scenario_load + rs_simulate of the
+ * row's values, as printed, in that unit, reproduce: the same state hash and quarter-turns. */
 static void assert_rows_reproduce(const table *t, int first, int keys)
 {
     int status = column(&t->header, "status"), qt = column(&t->header, "quarter_turns");
     int hash = column(&t->header, "state_hash");
-    char key[4][128], unit[4][32];
+    const char *key[4], *unit[4];
     assert_true(keys <= 4);
     for (int k = 0; k < keys; k++) {
-        const char *h = t->header.field[first + k], *open = strchr(h, '[');
-        size_t length = open ? (size_t)(open - h) : strlen(h);
-        snprintf(key[k], sizeof key[k], "%.*s", (int)length, h);
-        snprintf(unit[k], sizeof unit[k], "%s", open ? open + 1 : "");
-        char *close = strchr(unit[k], ']');
-        if (close) *close = '\0';
+        key[k] = t->header.field[first + k];
+        unit[k] = strcmp(t->units.field[first + k], "1") == 0 ? "" : t->units.field[first + k];
     }
     for (int i = 0; i < t->rows; i++) {
         const csv_row *row = &t->row[i];
@@ -263,9 +261,13 @@ static void test_sweep_grid_is_the_product_last_key_fastest(void **state)
     assert_contains(run.out, "6 runs");
     free_run(&run);
     table t = read_table(csv);
-    assert_string_equal(t.header.field[0], "launch.speed[mph]");
+    assert_string_equal(t.header.field[0], "launch.speed");
+    assert_string_equal(t.units.field[0], "mph");
     assert_string_equal(t.header.field[1], "vehicle.contact.roof.friction");
+    assert_string_equal(t.units.field[1], "1");
     assert_string_equal(t.header.field[2], "status");
+    assert_string_equal(t.header.field[column(&t.header, "roll_distance")], "roll_distance");
+    assert_string_equal(t.units.field[column(&t.header, "roll_distance")], "m");
     assert_int_equal(t.rows, 2 * 3);
     static const double speed[6] = {30, 30, 30, 32, 32, 32};
     static const double friction[6] = {0.15, 0.2, 0.25, 0.15, 0.2, 0.25};
@@ -443,14 +445,14 @@ static void test_montecarlo_sample_does_not_depend_on_sample_count(void **state)
         assert_non_null(lines[k]);
         n[k] = split_lines(text[k], lines[k]);
     }
-    assert_int_equal(n[0], 1 + 100);
-    assert_int_equal(n[1], 1 + 1000);
-    for (int i = 0; i <= 100; i++)
+    assert_int_equal(n[0], 2 + 100);   /* the names, the units, the samples */
+    assert_int_equal(n[1], 2 + 1000);
+    for (int i = 0; i < 2 + 100; i++)
         if (strcmp(lines[0][i], lines[1][i]) != 0)
             fail_msg("line %d: N = 100 gives\n  %s\nN = 1000 gives\n  %s", i + 1, lines[0][i],
                      lines[1][i]);
     /* Not every sample the same: the inputs are sampled. */
-    assert_string_not_equal(lines[1][1], lines[1][2]);
+    assert_string_not_equal(lines[1][2], lines[1][3]);
     for (int k = 0; k < 2; k++) {
         free(lines[k]);
         free(text[k]);
@@ -472,7 +474,8 @@ static void test_montecarlo_rows_match_separate_runs(void **state)
     free_run(&run);
     table t = read_table(csv);
     assert_string_equal(t.header.field[0], "sample");
-    assert_string_equal(t.header.field[1], "launch.speed[mph]");
+    assert_string_equal(t.header.field[1], "launch.speed");
+    assert_string_equal(t.units.field[1], "mph");
     assert_string_equal(t.header.field[2], "vehicle.contact.roof.friction");
     assert_int_equal(t.rows, 4);
     assert_rows_reproduce(&t, 1, 2);
@@ -706,7 +709,8 @@ static void test_sweep_values_need_units(void **state)
     run = run_cli((const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary",
                                         "launch.platform_angle=0,23deg", "--quiet", NULL});
     assert_int_equal(run.status, RS_EXIT_OK);
-    assert_contains(run.out, "launch.platform_angle[deg]");
+    assert_contains(run.out, "launch.platform_angle,status,");
+    assert_contains(run.out, "\ndeg,,1,");   /* its unit in the units row */
     free_run(&run);
 }
 
@@ -927,7 +931,8 @@ static void test_sweep_failed_run_is_a_row_and_the_others_run(void **state)
     assert_contains(run.out, "3 runs, 1 failed");
     free_run(&run);
     table t = read_table(csv);
-    assert_string_equal(t.header.field[0], "vehicle.template.track[m]");
+    assert_string_equal(t.header.field[0], "vehicle.template.track");
+    assert_string_equal(t.units.field[0], "m");
     assert_int_equal(t.rows, 3);
     int status = column(&t.header, "status"), error = column(&t.header, "error");
     int qt = column(&t.header, "quarter_turns");

@@ -972,10 +972,15 @@ static void test_run_out_writes_the_three_files(void **state)
     double rest_time = json_number(json, "rest_time_s");
     int impact_count = (int)json_number(json, "impact_count");
 
-    /* trajectory.csv: samples at 1 kHz from release (t = 0) to rest. */
+    /* trajectory.csv: the names, the units, then samples at 1 kHz from release (t = 0) to
+     * rest. */
     char *text = read_whole_file(trajectory);
-    assert_int_equal(strncmp(text, "t_s,x_m,", 8), 0);
+    assert_int_equal(strncmp(text, "t,x,y,z,roll,", 13), 0);
     char *line = strchr(text, '\n');
+    assert_non_null(line);
+    line++;
+    assert_int_equal(strncmp(line, "s,m,m,m,deg,", 12), 0);
+    line = strchr(line, '\n');
     assert_non_null(line);
     line++;
     int rows = 0, regular = 0;
@@ -1003,17 +1008,16 @@ static void test_run_out_writes_the_three_files(void **state)
     assert_true(regular >= (int)(duration * 1000.0));
     assert_close(previous_regular, rest_time, 1.5e-3);
 
-    /* impacts.csv: a header and one row per impact. */
+    /* impacts.csv: the names, the units and one row per impact. */
     text = read_whole_file(impacts);
-    assert_contains(text, "phi_deg");
-    assert_contains(text, "mu_critical");
     assert_true(strchr(text, '\n') != NULL);
     *strchr(text, '\n') = '\0';   /* the header line */
-    assert_contains(text, "phi_deg");
+    assert_contains(text, ",phi,");
     assert_contains(text, "mu_critical");
+    if (strstr(text, "_deg") || strstr(text, "_mps")) fail_msg("a unit in a name: %s", text);
     free(text);
     text = read_whole_file(impacts);
-    assert_int_equal(text_lines(text), 1 + impact_count);
+    assert_int_equal(text_lines(text), 2 + impact_count);
     free(text);
 
     /* A run without --out gives the same summary (runs are deterministic). */
@@ -1021,6 +1025,29 @@ static void test_run_out_writes_the_three_files(void **state)
     assert_true(cJSON_Compare(json, again, true));
     cJSON_Delete(again);
     cJSON_Delete(json);
+}
+
+/* The first n lines of text, each '\n' made '\0'. */
+static void split_first_lines(char *text, char **lines, int n)
+{
+    for (int i = 0; i < n; i++) {
+        lines[i] = text;
+        char *end = strchr(text, '\n');
+        assert_non_null(end);
+        *end = '\0';
+        text = end + 1;
+    }
+}
+
+/* The first n comma-separated numbers of a line. */
+static void read_numbers(const char *line, double *values, int n)
+{
+    for (int i = 0; i < n; i++) {
+        char *end;
+        values[i] = strtod(line, &end);
+        assert_true(end != line && *end == ',');
+        line = end + 1;
+    }
 }
 
 static void test_run_units_us_trajectory_header(void **state)
@@ -1048,14 +1075,29 @@ static void test_run_units_us_trajectory_header(void **state)
     }
     cJSON_Delete(json);
     free_run(&run);
-    char *text = read_whole_file(trajectory);
-    char *end = strchr(text, '\n');
-    assert_non_null(end);
-    *end = '\0';
-    assert_contains(text, "x_ft");
-    assert_contains(text, "vx_mph");
-    if (strstr(text, "x_m,")) fail_msg("US header with SI columns: %s", text);
-    free(text);
+    /* The same names as under --units si; the units row says ft and mph, and the values are
+     * in them: the first sample's x and vx against the SI run's. */
+    char *us = read_whole_file(trajectory);
+    run = run_cli((const char *const[]){"run", RUN_SCENARIO, "--out", dir->path, NULL});
+    assert_succeeded(&run);
+    free_run(&run);
+    char *si = read_whole_file(trajectory);
+    char *us_lines[3], *si_lines[3];
+    split_first_lines(us, us_lines, 3);
+    split_first_lines(si, si_lines, 3);
+    assert_string_equal(us_lines[0], si_lines[0]);
+    assert_string_equal(us_lines[1], "s,ft,ft,ft,deg,deg,deg,1,1,1,1,mph,mph,mph,deg/s,deg/s,"
+                                     "deg/s,1");
+    assert_string_equal(si_lines[1], "s,m,m,m,deg,deg,deg,1,1,1,1,m/s,m/s,m/s,deg/s,deg/s,"
+                                     "deg/s,1");
+    double us_values[12], si_values[12];
+    read_numbers(us_lines[2], us_values, 12);
+    read_numbers(si_lines[2], si_values, 12);
+    assert_true(fabs(si_values[1]) > 0.5 && fabs(si_values[11]) > 5.0);
+    assert_close(us_values[1], si_values[1] / 0.3048, 1e-5);      /* x */
+    assert_close(us_values[11], si_values[11] / 0.44704, 1e-4);   /* vx */
+    free(us);
+    free(si);
 }
 
 /* A run that a limit ended is still moving: the report says so and never calls it at rest, nor

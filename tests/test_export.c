@@ -95,12 +95,12 @@ static const char *in_dir(const char *name)
     return path;
 }
 
-/* trajectory.csv's columns by name, into the.row. */
+/* trajectory.csv's columns by name, into the.row (SI: the units row says s, m, deg). */
 static void read_trajectory(void)
 {
     char *text = read_text(in_dir("trajectory.csv"));
-    static const char *const names[COLUMNS] = {"t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg",
-                                               "yaw_deg", "qw", "qx", "qy", "qz"};
+    static const char *const names[COLUMNS] = {"t", "x", "y", "z", "roll", "pitch",
+                                               "yaw", "qw", "qx", "qy", "qz"};
     int index[COLUMNS];
     char *line = text, *end = strchr(line, '\n');
     assert_non_null(end);
@@ -116,6 +116,11 @@ static void read_trajectory(void)
         }
         if (index[c] < 0) fail_msg("trajectory.csv lacks %s: %s", names[c], line);
     }
+    line = end + 1;
+    end = strchr(line, '\n');
+    assert_non_null(end);
+    *end = '\0';
+    assert_int_equal(strncmp(line, "s,m,m,m,deg,deg,deg,1,1,1,1,", 28), 0);
     int capacity = 0;
     for (line = end + 1; *line; line = end + 1) {
         end = strchr(line, '\n');
@@ -788,13 +793,13 @@ static void check_csv_anim(const char *file, double length_unit, const char *uni
     char **lines = malloc((size_t)max * sizeof *lines);
     assert_non_null(lines);
     int n = split_lines(text, lines, max);
-    /* One header row with the units in the names (what pandas.read_csv takes by default),
+    /* The names, the same in any unit system; the units under them (pandas: skiprows=[1]);
      * then a row per sample. */
-    char header[96];
-    snprintf(header, sizeof header, "Time_s,X_%s,Y_%s,Z_%s,Roll_deg,Pitch_deg,Yaw_deg", unit_name,
-             unit_name, unit_name);
-    assert_string_equal(lines[0], header);
-    assert_int_equal(n - 1, the.rows);
+    char units[96];
+    snprintf(units, sizeof units, "s,%s,%s,%s,deg,deg,deg", unit_name, unit_name, unit_name);
+    assert_string_equal(lines[0], "Time,X,Y,Z,Roll,Pitch,Yaw");
+    assert_string_equal(lines[1], units);
+    assert_int_equal(n - 2, the.rows);
 
     /* Rows against the trajectory: time and position; pitch and yaw (mod 360) as there; the
      * three angles composed in the stated order give the trajectory's quaternion. */
@@ -802,7 +807,7 @@ static void check_csv_anim(const char *file, double length_unit, const char *uni
     for (int k = 0; k < 5; k++) {
         int i = picks[k];
         double v[7], q[4];
-        parse_row(lines[1 + i], v);
+        parse_row(lines[2 + i], v);
         const double *row = the.row[i];
         assert_close(v[0], row[0], 1e-9);
         for (int a = 0; a < 3; a++) assert_close(v[1 + a], row[1 + a] / length_unit, 2e-6);
@@ -927,9 +932,9 @@ static void test_old_trajectory_without_quaternions(void **state)
     snprintf(path, sizeof path, "%s/animation.csv", dir);
     char *text = read_text(path);
     char *lines[8];
-    assert_int_equal(split_lines(text, lines, 8), 5);
+    assert_int_equal(split_lines(text, lines, 8), 6);
     double v[7];
-    parse_row(lines[4], v);
+    parse_row(lines[5], v);
     const double expected[7] = {0.002, 2.0 * FOOT, 0.0, 4.0 * FOOT, -200.0, 0.0, 10.0};
     for (int i = 0; i < 7; i++) assert_close(v[i], expected[i], 2e-4);
     free(text);

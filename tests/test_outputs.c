@@ -272,7 +272,7 @@ static long count_lines(const char *path)
     return lines;
 }
 
-/* Starts "rollsim args..." as a child, waits until `partial` holds the header and a row, sends
+/* Starts "rollsim args..." as a child, waits until `partial` holds the header (names and units) and a row, sends
  * `signal_number`, and returns the child's exit status. */
 static int interrupt_batch(const char *const *args, const char *partial, int signal_number,
                            const char *log)
@@ -294,7 +294,7 @@ static int interrupt_batch(const char *const *args, const char *partial, int sig
     /* No sleeping for a guessed time: a row in the file is what is waited for. */
     const struct timespec tick = {0, 2000000};
     int status;
-    for (int waited = 0; count_lines(partial) < 2; waited++) {
+    for (int waited = 0; count_lines(partial) < 3; waited++) {
         if (waitpid(child, &status, WNOHANG) == child)
             fail_msg("the batch ended (status %d) before it wrote a row to %s", status, partial);
         if (waited > 60 * 500) fail_msg("no row in %s after a minute", partial);
@@ -338,7 +338,7 @@ static void check_interrupted_batch(const char *scratch, const char **args, long
     assert_contains(said, partial);
     free(said);
     assert_false(exists(out));   /* whole or absent */
-    long kept = count_lines(partial) - 1;
+    long kept = count_lines(partial) - 2;   /* the names and the units */
     assert_true(kept >= 1);
     assert_true(kept < rows);
 
@@ -353,7 +353,7 @@ static void check_interrupted_batch(const char *scratch, const char **args, long
     assert_contains(resumed.err, "resuming");
     free_run(&resumed);
     assert_false(exists(partial));
-    assert_int_equal(count_lines(out), rows + 1);
+    assert_int_equal(count_lines(out), rows + 2);
 
     args[out_at] = reference;
     cli_run uninterrupted = run_cli(args);
@@ -402,7 +402,7 @@ static void test_resume_of_another_batch_is_refused(void **state)
         "--seed", "2", "--vary", "launch.speed=normal(31mph,0.5mph)", "--quiet", "--out", out,
         "--resume", NULL});
     assert_int_not_equal(other.status, RS_EXIT_OK);
-    assert_contains(other.err, "is not row 0 of this montecarlo");
+    assert_contains(other.err, "batch.csv.partial: line 3 is not row 0 of this montecarlo");
     free_run(&other);
     assert_int_equal(count_lines(partial), 3);   /* left as it was */
 }

@@ -494,7 +494,8 @@ static void test_plot_sweep_with_failed_runs(void **state)
     /* The first run marked failed, as the sweep writes one. */
     size_t size;
     char *text = (char *)read_file(in->sweep1, &size);
-    char *line = strchr(text, '\n') + 1, *end = strchr(line, '\n');
+    char *units = strchr(text, '\n') + 1;   /* the header's two lines, then the first run */
+    char *line = strchr(units, '\n') + 1, *end = strchr(line, '\n');
     char *comma = strchr(line, ',');
     *comma = '\0';
     *end = '\0';
@@ -590,14 +591,14 @@ static void test_plot_missing_column_is_named(void **state)
     const inputs *in = *state;
     char dir[256], path[320];
     out_dir(in, "columns", dir, sizeof dir);
-    copy_with(in->sweep1, join(dir, "sweep.csv", path, sizeof path), "roll_distance_m",
-              "roll_dist");
+    copy_with(in->sweep1, join(dir, "sweep.csv", path, sizeof path), ",roll_distance,",
+              ",roll_dist,");
     fails((const char *const[]){"plot", path, NULL}, RS_EXIT_FAILURE,
-          (const char *const[]){"sweep.csv", "no column 'roll_distance_m'", NULL});
-    copy_with(in->montecarlo, join(dir, "mc.csv", path, sizeof path), "peak_roll_rate_degps",
-              "peak");
+          (const char *const[]){"sweep.csv", "no column 'roll_distance'", "(m or ft)", NULL});
+    copy_with(in->montecarlo, join(dir, "mc.csv", path, sizeof path), ",peak_roll_rate,",
+              ",peak,");
     fails((const char *const[]){"plot", path, NULL}, RS_EXIT_FAILURE,
-          (const char *const[]){"mc.csv", "no column 'peak_roll_rate_degps'", NULL});
+          (const char *const[]){"mc.csv", "no column 'peak_roll_rate'", NULL});
     /* The Monte Carlo pictures are both drawn or neither. */
     assert_int_equal(count_files(dir, "png"), 0);
     char run[320], source[320];
@@ -605,15 +606,15 @@ static void test_plot_missing_column_is_named(void **state)
     assert_int_equal(mkdir(run, 0777), 0);
     copy_run(in, run);
     copy_with(join(in->run, "trajectory.csv", source, sizeof source),
-              join(run, "trajectory.csv", path, sizeof path), ",vz_mps,", ",vertical,");
+              join(run, "trajectory.csv", path, sizeof path), ",vz,", ",vertical,");
     fails((const char *const[]){"plot", run, NULL}, RS_EXIT_FAILURE,
-          (const char *const[]){"trajectory.csv", "no column 'vz_mps'", NULL});
+          (const char *const[]){"trajectory.csv", "no column 'vz'", NULL});
     copy_with(join(in->run, "trajectory.csv", source, sizeof source),
               join(run, "trajectory.csv", path, sizeof path), NULL, NULL);
     copy_with(join(in->run, "impacts.csv", source, sizeof source),
-              join(run, "impacts.csv", path, sizeof path), ",pz_Ns,", ",pz,");
+              join(run, "impacts.csv", path, sizeof path), ",pz,", ",p_z,");
     fails((const char *const[]){"plot", run, NULL}, RS_EXIT_FAILURE,
-          (const char *const[]){"impacts.csv", "no column 'pz_Ns'", NULL});
+          (const char *const[]){"impacts.csv", "no column 'pz'", NULL});
     assert_int_equal(count_files(run, "png"), 0);
 }
 

@@ -168,13 +168,13 @@ static void test_report_carries_the_runs_own_numbers(void **state)
     assert_contains(page, needle);
     cJSON_Delete(summary);
 
-    /* The first impact's time and part, as impacts.csv has them (SI run: time_s). */
+    /* The first impact's time and part, as impacts.csv has them (SI run: time in s). */
     rs_plot_table impacts;
     char message[512];
     assert_int_equal(rs_plot_table_read(join(in->run, "impacts.csv", path, sizeof path), &impacts,
                                         message, sizeof message), 0);
     assert_true(impacts.rows >= 2);
-    const char *time = rs_plot_table_text(&impacts, 1, rs_plot_table_column(&impacts, "time_s"));
+    const char *time = rs_plot_table_text(&impacts, 1, rs_plot_table_column(&impacts, "time"));
     const char *part = rs_plot_table_text(&impacts, 1, rs_plot_table_column(&impacts, "part"));
     assert_non_null(time);
     assert_non_null(part);
@@ -248,9 +248,11 @@ static void test_run_report_writes_the_page_into_its_out_directory(void **state)
     assert_contains(page, "<code>launch.speed=30mph</code>");
     assert_contains(page, "data-key=\"dolly_speed\">30.00 mph<");
     free(page);
-    /* The run wrote its files in US units (vy_i_mph, r_in, ...); a report in SI reads them. */
+    /* The run wrote its files in US units (vy_i over mph, r over in, ...); a report in SI
+     * reads them. */
     char *csv = read_whole_file(join(dir, "impacts.csv", path, sizeof path));
-    assert_contains(csv, "vy_i_mph");
+    assert_contains(csv, ",vy_i,vz_i,w_i,phi,r,");
+    assert_contains(csv, ",mph,mph,deg/s,deg,in,");
     free(csv);
     char file[320];
     join(dir, "si.html", file, sizeof file);

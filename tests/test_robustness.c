@@ -165,14 +165,11 @@ static void rerun_neighbour(const rs_plot_table *t, int r)
     char sets[32][192];
     int status_column = column(t, "status");
     for (int c = 1; c < status_column; c++) {
-        const char *header = t->cells[0][c], *open = strchr(header, '[');
-        const char *value = rs_plot_table_text(t, r, c);
+        const char *value = rs_plot_table_text(t, r, c), *unit = t->units[c];
         assert_non_null(value);
-        if (open)
-            snprintf(sets[c], sizeof sets[c], "%.*s=%s%.*s", (int)(open - header), header, value,
-                     (int)(strlen(open) - 2), open + 1);
-        else
-            snprintf(sets[c], sizeof sets[c], "%s=%s", header, value);
+        assert_non_null(unit);   /* "mph", or "1" for a dimensionless setting */
+        snprintf(sets[c], sizeof sets[c], "%s=%s%s", t->cells[0][c], value,
+                 strcmp(unit, "1") == 0 ? "" : unit);
         args[n++] = "--set";
         args[n++] = sets[c];
     }
@@ -186,7 +183,7 @@ static void rerun_neighbour(const rs_plot_table *t, int r)
     assert_string_equal(json_text(json, "state_hash"), cell(t, r, "state_hash"));
     char distance[32];
     snprintf(distance, sizeof distance, "%.6f", json_number(json, "roll_distance_m"));
-    assert_string_equal(distance, cell(t, r, "roll_distance_m"));
+    assert_string_equal(distance, cell(t, r, "roll_distance"));
     cJSON_Delete(json);
     free_run(&run);
 }
@@ -196,8 +193,10 @@ static void test_two_neighbours_rerun_from_their_rows_give_their_outcomes(void *
     fixture *f = *state;
     rs_plot_table t;
     read_table(f->run, "robustness.csv", &t);
-    assert_string_equal(t.cells[0][1], "launch.speed[mph]");
+    assert_string_equal(t.cells[0][1], "launch.speed");
+    assert_string_equal(t.units[1], "mph");
     assert_string_equal(t.cells[0][2], "vehicle.contact.wheel.restitution");
+    assert_string_equal(t.units[2], "1");
     rerun_neighbour(&t, 1);
     rerun_neighbour(&t, t.rows - 1);
     rs_plot_table_free(&t);
@@ -309,7 +308,8 @@ static void test_uncertainty_block_sets_the_ranges(void **state)
     free_run(&run);
     rs_plot_table t;
     read_table(dir, "robustness.csv", &t);
-    assert_string_equal(t.cells[0][1], "launch.speed[mph]");
+    assert_string_equal(t.cells[0][1], "launch.speed");
+    assert_string_equal(t.units[1], "mph");
     assert_string_equal(t.cells[0][2], "vehicle.contact.roof.friction");
     assert_string_equal(t.cells[0][3], "status");
     for (int r = 1; r < t.rows; r++) {   /* within the ranges: 31 +- 1 mph, 0.2 +- 0.02 */

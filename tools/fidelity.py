@@ -44,6 +44,16 @@ def scenario_for(vehicle, tmp):
     return path
 
 
+def read_csv(path):
+    """The rows of a CSV rollsim wrote, as dicts by column name: row 1 the names, row 2 their
+    units (left out here; what pandas.read_csv(path, skiprows=[1]) does)."""
+    with open(path, newline="") as f:
+        rows = csv.reader(f)
+        header = next(rows)
+        next(rows)
+        return [dict(zip(header, row)) for row in rows]
+
+
 def one_run(rollsim, scenario, sets):
     with tempfile.TemporaryDirectory() as out:
         cmd = [rollsim, "run", scenario, "--out", out, "--json"]
@@ -53,15 +63,9 @@ def one_run(rollsim, scenario, sets):
         if r.returncode != 0:
             return {"error": r.stderr.strip()}
         summary = json.loads(r.stdout)
-        with open(os.path.join(out, "impacts.csv")) as f:
-            impacts = list(csv.DictReader(f))
-        traj = []
-        with open(os.path.join(out, "trajectory.csv")) as f:
-            rows = csv.reader(l for l in f if not l.startswith("#"))
-            header = next(rows)
-            iz, ivx, ivy, it = (header.index(c) for c in ("z_m", "vx_mps", "vy_mps", "t_s"))
-            for row in rows:
-                traj.append((float(row[it]), float(row[iz]), math.hypot(float(row[ivx]), float(row[ivy]))))
+        impacts = read_csv(os.path.join(out, "impacts.csv"))   # SI: m/s, J
+        traj = [(float(r["t"]), float(r["z"]), math.hypot(float(r["vx"]), float(r["vy"])))
+                for r in read_csv(os.path.join(out, "trajectory.csv"))]
     return {"summary": summary, "impacts": impacts, "traj": traj}
 
 
@@ -79,15 +83,15 @@ def metrics(run, speed):
     for imp in run["impacts"]:
         # it ran its whole dt: it never bottomed out, or its region was arrested at the crush
         # depth (settings.bottoming: arrest) and it went on
-        if float(imp["bottomed_s"]) == 0.0 or int(imp.get("arrests", "0")) > 0:
+        if float(imp["bottomed"]) == 0.0 or int(imp.get("arrests", "0")) > 0:
             worst_extra_dvz_full = max(worst_extra_dvz_full,
-                                       float(imp["net_dvz_mps"]) - float(imp["dvz_mps"]))
-        vy, dvy = float(imp["vy_i_mps"]), float(imp["net_dvy_mps"])
+                                       float(imp["net_dvz"]) - float(imp["dvz"]))
+        vy, dvy = float(imp["vy_i"]), float(imp["net_dvy"])
         if abs(vy + dvy) > abs(vy) + 1e-6:
             gain_speed += 1
-        if float(imp["de_applied_J"]) < -1.0:
+        if float(imp["de_applied"]) < -1.0:
             gain_energy += 1
-        worst_extra_dvz = max(worst_extra_dvz, float(imp["net_dvz_mps"]) - float(imp["dvz_mps"]))
+        worst_extra_dvz = max(worst_extra_dvz, float(imp["net_dvz"]) - float(imp["dvz"]))
     out.update(gain_speed=gain_speed, gain_energy=gain_energy, extra_dvz=worst_extra_dvz,
                extra_dvz_full=worst_extra_dvz_full)
     # rest lag: time from the speed falling below 2 mph (for good) to rest
