@@ -33,8 +33,8 @@ void rs_help_compare(FILE *out)
     fprintf(out,
             "usage: rollsim compare A B [--csv FILE.csv] [--plot DIR] [--units si|us]\n\n"
             "A and B are run directories (rollsim run --out DIR), or one of them a measured\n"
-            "trajectory CSV as rollsim analyze reads it (t, x, y, z, roll, pitch, yaw, the unit in\n"
-            "each name: t_s, x_m, roll_deg, ...). Prints the outcomes side by side with their\n"
+            "trajectory CSV as rollsim analyze reads it (t, x, y, z, roll, pitch, yaw, their units\n"
+            "in a row under the names, or in each name: t_s, x_m, roll_deg, ...). Prints the outcomes side by side with their\n"
             "difference B - A: quarter-turns, rest orientation, roll and travel distance, trip\n"
             "speed, decelerations (speed/time and v^2/2gd), duration, rest time, peak roll rate,\n"
             "impact count; then the impacts matched by order (the first of A with the first of B,\n"

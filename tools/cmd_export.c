@@ -817,7 +817,7 @@ int rs_cmd_export(int argc, char **argv, FILE *out, FILE *err)
     if (format == FORMAT_CSV_ANIM) {
         if (write_csv_anim(file, &t, units, message, sizeof message) != 0) status = RS_EXIT_FAILURE;
         else
-            fprintf(out, "wrote %s: %d samples over %.3f s (Time_s, X, Y, Z in %s, Roll, Pitch, "
+            fprintf(out, "wrote %s: %d samples over %.3f s (Time in s, X, Y, Z in %s, Roll, Pitch, "
                     "Yaw in deg: intrinsic z-y-x, Blender's 'XYZ')\n", file, t.count, span,
                     units == RS_UNITS_US ? "ft" : "m");
     } else {
