@@ -826,9 +826,32 @@ static void check_csv_anim(const char *file, double length_unit, const char *uni
     free(text);
 }
 
-/* One title for a run with overrides: the scenario's name and the --set in brackets, in the
- * printed report, summary.json's "title" (its "scenario" still the scenario's own name), the
- * plot headings, the HTML report and the glTF scene. */
+/* "rollsim args" as JSON (the caller deletes it). */
+static cJSON *run_json(const char *const *args)
+{
+    cli_run run = run_cli(args);
+    assert_succeeded(&run);
+    cJSON *json = cJSON_Parse(run.out);
+    assert_non_null(json);
+    free_run(&run);
+    return json;
+}
+
+/* The title a reconstructionist's case file takes from a run of the J2114 scenario ("..., 31 mph")
+ * at another speed: the run's own speed in the name's place, the --set in brackets. */
+static void expected_title(const char *name, const char *from, const char *to,
+                           const char *overrides, char *out, size_t size)
+{
+    const char *at = strstr(name, from);
+    if (!at) fail_msg("the scenario's name '%s' has no '%s'", name, from);
+    int n = snprintf(out, size, "%.*s%s%s (%s)", (int)(at - name), name, to, at + strlen(from),
+                     overrides);
+    assert_true(n > 0 && (size_t)n < size);
+}
+
+/* One title for a run with overrides: the scenario's name at the run's speed and the --set in
+ * brackets, in the printed report, summary.json's "title" (its "scenario" still the scenario's
+ * own name), the plot headings, the HTML report and the glTF scene; none says 31 mph. */
 static void test_run_title_names_the_overrides(void **state)
 {
     (void)state;
@@ -841,7 +864,8 @@ static void test_run_title_names_the_overrides(void **state)
     char message[1024], expected[RS_RUN_TITLE_MAX];
     assert_non_null(sc);
     assert_int_equal(rs_scenario_load(RUN_SCENARIO, NULL, 0, sc, message, sizeof message), 0);
-    snprintf(expected, sizeof expected, "%s (launch.speed=33.5mph)", sc->name);
+    expected_title(sc->name, "31 mph", "33.5 mph", set, expected, sizeof expected);
+    assert_null(strstr(expected, "31 mph"));
     assert_true(strncmp(run.out, expected, strlen(expected)) == 0);
     assert_int_equal(run.out[strlen(expected)], '\n');
     free_run(&run);
@@ -884,8 +908,54 @@ static void test_run_title_names_the_overrides(void **state)
     char *apostrophe = strchr(heading, '\'');   /* "driver's": HTML-escaped in the page */
     if (apostrophe) *apostrophe = '\0';
     assert_contains(text, heading);
-    assert_contains(text, "(launch.speed=33.5mph)</title>");
+    assert_contains(text, "33.5 mph (launch.speed=33.5mph)</title>");
+    assert_contains(text, "data-key=\"title\">SAE J2114");
+    /* 31 mph only where the page gives the scenario's own name, so labelled. */
+    char *own = strstr(text, "31 mph");
+    assert_non_null(own);
+    assert_null(strstr(own + 1, "31 mph"));
+    *own = '\0';
+    const char *cell = "<td data-key=\"scenario\">";
+    assert_int_equal(strncmp(strrchr(text, '<'), cell, strlen(cell)), 0);
     free(text);
+
+    /* An override that is not the speed leaves the name's speed as it is; a speed in other
+     * units is said in the name's. */
+    const char *friction = "vehicle.contact.roof.friction=0.2";
+    cJSON *json = run_json((const char *const[]){"run", RUN_SCENARIO, "--set", friction,
+                                                  "--json", NULL});
+    snprintf(expected, sizeof expected, "%s (%s)", sc->name, friction);
+    assert_string_equal(string_of(json, "title"), expected);
+    cJSON_Delete(json);
+    json = run_json((const char *const[]){"run", RUN_SCENARIO, "--set", "launch.speed=15m/s",
+                                          "--json", NULL});
+    snprintf(title, sizeof title, "%.2f mph", 15.0 / MPH);   /* 33.55 mph */
+    expected_title(sc->name, "31 mph", title, "launch.speed=15m/s", expected, sizeof expected);
+    assert_string_equal(string_of(json, "title"), expected);
+    cJSON_Delete(json);
+    free(sc);
+}
+
+/* A scenario of an initial state: initial.velocity sets its speed, the horizontal one. */
+static void test_run_title_of_an_initial_state_says_its_speed(void **state)
+{
+    (void)state;
+    const char *scenario = ROLLSIM_CONFIGS "/scenarios/curb-trip-sedan.yaml";
+    const char *set = "initial.velocity=[0, 30 mph, 0]";
+    rs_scenario *sc = malloc(sizeof *sc);
+    char message[1024], expected[RS_RUN_TITLE_MAX];
+    assert_non_null(sc);
+    assert_int_equal(rs_scenario_load(scenario, NULL, 0, sc, message, sizeof message), 0);
+    expected_title(sc->name, "25 mph", "30 mph", set, expected, sizeof expected);
+    cJSON *json = run_json((const char *const[]){"run", scenario, "--set", set,
+                                                  "--set", "settings.max_time=0.5s", "--json",
+                                                  NULL});
+    char with_time[RS_RUN_TITLE_MAX + 32];
+    int n = snprintf(with_time, sizeof with_time, "%.*s, settings.max_time=0.5s)",
+                     (int)strlen(expected) - 1, expected);
+    assert_true(n > 0 && (size_t)n < sizeof with_time);
+    assert_string_equal(string_of(json, "title"), with_time);
+    cJSON_Delete(json);
     free(sc);
 }
 
@@ -1041,6 +1111,7 @@ int main(void)
         cmocka_unit_test(test_gltf_json_with_embedded_buffer),
         cmocka_unit_test(test_export_uses_the_runs_overrides),
         cmocka_unit_test(test_run_title_names_the_overrides),
+        cmocka_unit_test(test_run_title_of_an_initial_state_says_its_speed),
         cmocka_unit_test(test_csv_anim_header_rows_and_values),
         cmocka_unit_test(test_csv_anim_units_us_gives_feet),
         cmocka_unit_test(test_old_trajectory_without_quaternions),

@@ -275,7 +275,7 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
         } else {
             char title[RS_RUN_TITLE_MAX];
             rs_print_run_report(out, scenario, &run,
-                                rs_run_title(title, sizeof title, scenario->name,
+                                rs_run_title(title, sizeof title, scenario,
                                              sets ? sets->items : NULL,
                                              sets ? sets->item_count : 0), units);
             if (robustness) rs_print_robustness(out, robustness, units);

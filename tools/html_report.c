@@ -243,7 +243,9 @@ static void put_identity(FILE *out, const rs_report_inputs *in)
     text_row(out, "run directory", "run_dir", in->run_dir);
     text_row(out, "run by rollsim", "rollsim_version", summary_text(s, "rollsim_version"));
     text_row(out, "report by rollsim", "report_version", ROLLSIM_VERSION);
-    text_row(out, "scenario", "scenario", summary_text(s, "scenario"));
+    char title[RS_RUN_TITLE_MAX];
+    text_row(out, "run", "title", rs_summary_title(s, title, sizeof title));
+    text_row(out, "scenario, as its file names it", "scenario", summary_text(s, "scenario"));
     text_row(out, "scenario file", "scenario_file", summary_text(s, "scenario_file"));
     row_start(out, "--set overrides", "overrides");
     const char *overrides[RS_PLOT_MAX_OVERRIDES];

@@ -91,15 +91,89 @@ static cJSON *settings_json(const rs_scenario *sc)
     return o;
 }
 
-const char *rs_run_title(char *out, size_t size, const char *scenario_name,
-                         const char *const *overrides, int override_count)
+/* The launch's speed, which --set launch.speed or initial.velocity changes: the dolly's, or
+ * the initial state's horizontal speed. m/s. */
+static double launch_speed(const rs_scenario *sc)
 {
-    size_t used = (size_t)snprintf(out, size, "%s", scenario_name);
+    if (sc->type == RS_LAUNCH_DOLLY) return sc->dolly.speed;
+    return hypot(sc->initial.velocity[0], sc->initial.velocity[1]);
+}
+
+/* Whether an override sets the launch speed. */
+static bool sets_launch_speed(const char *override)
+{
+    static const char *const keys[] = {"launch.speed=", "initial.velocity="};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+        if (strncmp(override, keys[k], strlen(keys[k])) == 0) return true;
+    return false;
+}
+
+/* The first speed in a name, "31 mph", "48km/h": where its number starts and ends, its unit's
+ * SI scale. false when the name has none. */
+static bool find_speed_phrase(const char *name, size_t *start, size_t *end, double *scale)
+{
+    static const char *const units[] = {"mph", "km/h", "kph", "m/s", "ft/s"};
+    for (size_t i = 0; name[i]; i++) {
+        bool starts = (name[i] >= '0' && name[i] <= '9') &&
+                      (i == 0 || name[i - 1] == ' ' || name[i - 1] == '(' || name[i - 1] == ',');
+        if (!starts) continue;
+        size_t j = i;
+        while ((name[j] >= '0' && name[j] <= '9') || name[j] == '.') j++;
+        size_t k = j + (name[j] == ' ');
+        for (size_t u = 0; u < sizeof units / sizeof units[0]; u++) {
+            size_t n = strlen(units[u]);
+            char after = name[k + n];
+            if (strncmp(name + k, units[u], n) == 0 &&
+                !(after >= 'a' && after <= 'z') && !(after >= 'A' && after <= 'Z') &&
+                rs_unit_scale(units[u], RS_DIM_SPEED, scale) == 0) {
+                *start = i;
+                *end = j;
+                return true;
+            }
+        }
+        i = j > i ? j - 1 : i;
+    }
+    return false;
+}
+
+/* The name with its speed phrase saying `speed` (m/s) in the phrase's unit, to 0.01, trailing
+ * zeros left out: "..., 31 mph" -> "..., 33.5 mph". As it is without a phrase. */
+static void name_at_speed(char *out, size_t size, const char *name, double speed)
+{
+    size_t start, end;
+    double scale;
+    if (!isfinite(speed) || !find_speed_phrase(name, &start, &end, &scale)) {
+        snprintf(out, size, "%s", name);
+        return;
+    }
+    char number[32];
+    snprintf(number, sizeof number, "%.2f", speed / scale);
+    char *last = number + strlen(number) - 1;
+    while (*last == '0') *last-- = '\0';
+    if (*last == '.') *last = '\0';
+    snprintf(out, size, "%.*s%s%s", (int)start, name, number, name + end);
+}
+
+/* The title of a run of scenario_name with overrides, its launch speed `speed` (m/s; NAN: not
+ * known). */
+static const char *title_of(char *out, size_t size, const char *scenario_name, double speed,
+                            const char *const *overrides, int override_count)
+{
+    bool speed_set = false;
+    for (int i = 0; i < override_count; i++) speed_set = speed_set || sets_launch_speed(overrides[i]);
+    name_at_speed(out, size, scenario_name, speed_set ? speed : NAN);
+    size_t used = strlen(out);
     for (int i = 0; i < override_count && used < size; i++)
         used += (size_t)snprintf(out + used, size - used, "%s%s", i ? ", " : " (", overrides[i]);
     if (override_count > 0 && used < size) used += (size_t)snprintf(out + used, size - used, ")");
     if (used >= size && size > 4) snprintf(out + size - 4, 4, "...");
     return out;
+}
+
+const char *rs_run_title(char *out, size_t size, const rs_scenario *scenario,
+                         const char *const *overrides, int override_count)
+{
+    return title_of(out, size, scenario->name, launch_speed(scenario), overrides, override_count);
 }
 
 const char *rs_summary_title(const cJSON *summary, char *out, size_t size)
@@ -113,7 +187,11 @@ const char *rs_summary_title(const cJSON *summary, char *out, size_t size)
     if (!cJSON_IsString(name)) return NULL;
     const char *overrides[64];
     int count = rs_summary_overrides(summary, overrides, 64);
-    return rs_run_title(out, size, name->valuestring, overrides, count > 0 ? count : 0);
+    const cJSON *settings = cJSON_GetObjectItemCaseSensitive(summary, "settings");
+    const cJSON *speed = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(settings, "launch"), "speed_mps");
+    return title_of(out, size, name->valuestring, cJSON_IsNumber(speed) ? speed->valuedouble : NAN,
+                    overrides, count > 0 ? count : 0);
 }
 
 cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *const *overrides,
@@ -126,7 +204,7 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
     /* The scenario's own name, as older readers take it; the run's, overrides and all, apart. */
     char title[RS_RUN_TITLE_MAX];
     cJSON_AddStringToObject(j, "scenario", sc->name);
-    cJSON_AddStringToObject(j, "title", rs_run_title(title, sizeof title, sc->name, overrides,
+    cJSON_AddStringToObject(j, "title", rs_run_title(title, sizeof title, sc, overrides,
                                                      override_count));
     cJSON_AddStringToObject(j, "vehicle", sc->vehicle.name);
     /* The scenario file, absolute when it can be resolved, and the run's --set overrides in

@@ -18,16 +18,19 @@ cJSON *rs_summary_json(const rs_scenario *scenario, const rs_run *run,
  * more than max. */
 int rs_summary_overrides(const cJSON *summary, const char **items, int max);
 
-/* A run's title: the scenario's own name and, when the run had --set overrides, them in
- * brackets, as given: "SAE J2114 ..., 31 mph (launch.speed=33.5mph, settings.max_time=5s)".
- * The one name of a run: the printed report's first line, summary.json's "title", the plot
- * headings, the HTML report's title and the glTF scene. Cut with "..." to fit size. */
+/* A run's title, what a reconstructionist's case file names it: the scenario's own name, its
+ * speed phrase ("31 mph", the first speed in it) saying the run's launch speed when an override
+ * set that (launch.speed, initial.velocity), in the phrase's unit, and the run's --set
+ * overrides in brackets, as given: "SAE J2114 ..., 33.5 mph (launch.speed=33.5mph,
+ * settings.max_time=5s)". The one name of a run: the printed report's first line,
+ * summary.json's "title", the plot headings, the HTML report's title and the glTF scene. Cut
+ * with "..." to fit size. */
 enum { RS_RUN_TITLE_MAX = 1024 };
-const char *rs_run_title(char *out, size_t size, const char *scenario_name,
+const char *rs_run_title(char *out, size_t size, const rs_scenario *scenario,
                          const char *const *overrides, int override_count);
 /* The title of the run a summary.json describes: its "title", or for a summary of an older
- * rollsim, which has none, rs_run_title of its "scenario" and "overrides"; NULL without a
- * "scenario". */
+ * rollsim, which has none, the same made of its "scenario", "overrides" and settings.launch's
+ * speed_mps; NULL without a "scenario". */
 const char *rs_summary_title(const cJSON *summary, char *out, size_t size);
 
 /* The state hash as 16 hex digits. */
