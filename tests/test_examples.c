@@ -134,7 +134,8 @@ static int help_commands(char names[][32], int max)
     return count;
 }
 
-/* The "  rollsim ..." lines under the "Examples" heading of `rollsim help COMMAND`. */
+/* The "  rollsim ..." lines under the "Examples" heading of `rollsim help COMMAND`; a "  # ..."
+ * line between them says what the next one shows and is passed over. */
 static void help_examples(const char *command, example_list *list)
 {
     cli_run run = run_cli((const char *const[]){"help", command, NULL});
@@ -144,6 +145,7 @@ static void help_examples(const char *command, example_list *list)
     const char *cursor = strchr(heading + 1, '\n') + 1;
     char line[EXAMPLE_MAX * 2];
     while (next_logical_line(&cursor, line, sizeof line)) {
+        if (strncmp(line, "  # ", 4) == 0) continue;
         if (strncmp(line, "  rollsim ", 10) != 0) break;
         cut_comment(line);
         add_example(list, line + 10);

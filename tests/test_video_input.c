@@ -304,6 +304,39 @@ static void test_bad_video_input_is_named(void **state)
                  "no-roll.csv: line 1: no column 'x_UNIT'");
 }
 
+/* The file of `rollsim help analyze`'s example, Tracker's export of the J2114 run at 30 fps
+ * (a title line, t,y,z,roll over s,m,m,deg, times rounded to the millisecond): with --fps it
+ * shows the run's impacts, as many as the run had; without, 30 uneven intervals and none. */
+static void test_shipped_tracker_example(void **state)
+{
+    (void)state;
+    const char *path = ROLLSIM_TEST_DATA "/tracker-j2114-30fps.csv";
+    cli_run run = run_cli((const char *const[]){"run", ROLLSIM_CONFIGS
+                                                "/scenarios/j2114-ford-suv.yaml", "--json", NULL});
+    assert_int_equal(run.status, RS_EXIT_OK);
+    cJSON *summary = cJSON_Parse(run.out);
+    assert_non_null(summary);
+    char impacts[64];
+    snprintf(impacts, sizeof impacts, "impacts: %d where F_vertical/W > 1.5",
+             cJSON_GetObjectItem(summary, "impact_count")->valueint);
+    cJSON_Delete(summary);
+    free_run(&run);
+    run = run_cli((const char *const[]){"analyze", path, "--fps", "30", "--step", "67ms",
+                                        "--weight", "4494lb", "--k", "2.12ft", NULL});
+    assert_int_equal(run.status, RS_EXIT_OK);
+    assert_contains(run.out, "line 1 (a title) left out");
+    assert_contains(run.out, "units from the row under the header (line 3)");
+    assert_contains(run.out, "planar data (t, y, z, roll)");
+    assert_contains(run.out, "even sampling: no gaps, no uneven intervals");
+    assert_contains(run.out, impacts);
+    free_run(&run);
+    run = run_cli((const char *const[]){"analyze", path, "--step", "67ms", NULL});
+    assert_int_equal(run.status, RS_EXIT_OK);
+    assert_contains(run.out, "30 uneven intervals");
+    assert_contains(run.out, "impacts: 0 where");
+    free_run(&run);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -319,6 +352,7 @@ int main(void)
                                         remove_temp_dir),
         cmocka_unit_test_setup_teardown(test_bad_video_input_is_named, make_temp_dir,
                                         remove_temp_dir),
+        cmocka_unit_test(test_shipped_tracker_example),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

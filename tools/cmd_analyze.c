@@ -113,6 +113,10 @@ void rs_help_analyze(FILE *out)
         "rollsim analyze out/trajectory.csv --step 40ms --vehicle configs/vehicles/ford-explorer-1998.yaml \\",
         "    --position-uncertainty 1cm --angle-uncertainty 1deg --compare out",
         "rollsim analyze out/trajectory.csv --step 20ms --impact 0.16:0.39s --csv --units us",
+        "# Tracker's export of a 30 fps video: a title line, t,y,z,roll over s,m,m,deg, times",
+        "# rounded to the millisecond (tests/data/tracker-j2114-30fps.csv, from the J2114 run)",
+        "rollsim analyze tests/data/tracker-j2114-30fps.csv --fps 30 --step 67ms --weight 4494lb \\",
+        "    --k 2.12ft --position-uncertainty 5mm --angle-uncertainty 0.5deg --units us",
         NULL};
     rs_print_examples(out, examples);
 }
