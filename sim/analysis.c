@@ -485,6 +485,84 @@ int rs_measure_impact(const rs_motion_series *series, rs_impact_window window,
     return 0;
 }
 
+/* The sample nearest time t (series->estimates are one per sample, in time order). */
+static int sample_at(const rs_motion_series *series, double t)
+{
+    int best = 0;
+    for (int i = 1; i < series->count; i++)
+        if (fabs(series->estimates[i].time - t) < fabs(series->estimates[best].time - t)) best = i;
+    return best;
+}
+
+/* Rest by rs_rest_step over the estimates (a break or a sample without a velocity ends a slow
+ * stretch): its first sample, and how the motion ends. */
+static int rest_sample(const rs_motion_series *series, const rs_sim_settings *settings,
+                       rs_motion_end *end)
+{
+    double held = 0.0;
+    int start = -1, last = series->count - 1;
+    while (last > 0 && !series->estimates[last].has_velocity) last--;
+    for (int i = 1; i <= last; i++) {
+        const rs_motion_estimate *e = &series->estimates[i];
+        if (!e->has_velocity) {
+            held = 0.0;
+            continue;
+        }
+        double rate = sqrt(e->rate[0].value * e->rate[0].value +
+                           e->rate[1].value * e->rate[1].value +
+                           e->rate[2].value * e->rate[2].value);
+        bool was_slow = held > 0.0;
+        bool at_rest = rs_rest_step(settings, e->time - series->estimates[i - 1].time,
+                                    hypot(e->horizontal_speed.value, e->vertical_velocity.value),
+                                    rate, &held);
+        if (!was_slow && held > 0.0) start = i;
+        if (at_rest) {
+            *end = RS_MOTION_REST;
+            return start;
+        }
+    }
+    /* The estimates end a step before the data: slow to their end is slow to the end. */
+    if (held > 0.0) {
+        *end = RS_MOTION_SLOW_AT_END;
+        return start;
+    }
+    *end = RS_MOTION_MOVING_AT_END;
+    return series->count - 1;
+}
+
+void rs_motion_outcome_of(const rs_pose_sample *samples, const rs_motion_series *series,
+                          const rs_measured_impact *first_impact, const rs_sim_settings *settings,
+                          rs_motion_outcome *o)
+{
+    *o = (rs_motion_outcome){.tripped = first_impact != NULL};
+    o->rest_sample = rest_sample(series, settings, &o->end);
+    const rs_pose_sample *rest = &samples[o->rest_sample], *first = &samples[0];
+    if (o->tripped) {
+        o->trip_sample = sample_at(series, first_impact->window.start);
+        o->trip_time = samples[o->trip_sample].time - first->time;
+        o->trip_speed = series->estimates[sample_at(series, first_impact->pre_time)]
+                            .horizontal_speed.value;
+        const rs_pose_sample *trip = &samples[o->trip_sample];
+        o->duration = fmax(rest->time - trip->time, 0.0);
+        o->roll_distance = hypot(rest->position[0] - trip->position[0],
+                                 rest->position[1] - trip->position[1]);
+        for (int i = o->trip_sample; i < series->count; i++)
+            if (series->estimates[i].has_velocity)
+                o->peak_roll_rate = fmax(o->peak_roll_rate,
+                                         fabs(series->estimates[i].rate[0].value));
+    }
+    o->rest_time = rest->time - first->time;
+    o->travel_distance = hypot(rest->position[0] - first->position[0],
+                               rest->position[1] - first->position[1]);
+    o->average_deceleration = rs_average_deceleration(o->trip_speed, o->duration);
+    o->average_deceleration_distance =
+        rs_average_deceleration_distance(o->trip_speed, o->roll_distance);
+    o->total_roll = rest->roll;
+    o->quarter_turns = rs_quarter_turns(rest->roll);
+    /* z-y-x Euler angles: the vehicle x axis's vertical component is -sin(pitch). */
+    o->rest_orientation = rs_rest_orientation_of(-sin(rest->pitch), rest->roll);
+}
+
 /* ---- comparison with a simulation ------------------------------------------------------ */
 
 int rs_match_simulated_impact(const rs_measured_impact *measured,

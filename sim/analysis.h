@@ -30,6 +30,7 @@
 #include <stddef.h>
 
 #include "sim/impact.h"
+#include "sim/rollover.h"
 
 /* A value and its standard uncertainty. */
 typedef struct rs_measured {
@@ -195,6 +196,45 @@ typedef struct rs_measured_impact {
  * ends of the data or a break in the sampling). */
 int rs_measure_impact(const rs_motion_series *series, rs_impact_window window,
                       rs_measured_impact *impact, char *err, size_t errlen);
+
+/* ---- the outcome ----------------------------------------------------------------------- */
+
+/* How a measured motion ends: at rest (slow for rest_hold, as a run's rest); slow from some
+ * sample to the end of the data but for less than rest_hold (the recording stopped with the
+ * vehicle still: rest there as far as it shows); or still moving at its last sample. */
+typedef enum rs_motion_end { RS_MOTION_REST, RS_MOTION_SLOW_AT_END, RS_MOTION_MOVING_AT_END }
+    rs_motion_end;
+
+/* A measured rollover's outcome, counted as a simulated run's is (docs/sequence.md,
+ * "Counting", with sim/rollover.h's rs_rest_step, rs_quarter_turns, rs_rest_orientation_of and
+ * rs_average_deceleration*). What a camera cannot see it takes from the analysis:
+ * - trip: the first measured impact (a run's first ground contact): its window's start is the
+ *   trip time and place, its pre-impact estimate (one step before) the trip speed, the CG's
+ *   horizontal speed just before; no impact: not tripped (duration, distance, speed 0);
+ * - rest: the first sample from which the CG speed sqrt(v_xy^2 + v_z^2) stays under
+ *   rest_speed and the rate, the norm of the roll, pitch and yaw rates, under rest_rate for
+ *   rest_hold (else as rs_motion_end says);
+ * - peak roll rate: the largest |roll rate| from the trip on.
+ * Times are from the first sample (a run's release). */
+typedef struct rs_motion_outcome {
+    bool tripped;
+    rs_motion_end end;
+    int trip_sample, rest_sample;      /* the samples at the trip and at rest */
+    double trip_time, trip_speed;      /* s, m/s */
+    double rest_time, duration;        /* s: first sample to rest, trip to rest */
+    double roll_distance, travel_distance;          /* m: trip to rest, first sample to rest */
+    double average_deceleration, average_deceleration_distance;   /* m/s^2 */
+    double peak_roll_rate;             /* rad/s */
+    double total_roll;                 /* the roll at rest, rad (unwrapped) */
+    int quarter_turns;
+    rs_rest_orientation rest_orientation;
+} rs_motion_outcome;
+
+/* first_impact: the first of rs_measure_impact's impacts, or NULL when none was measured;
+ * settings: rest_speed, rest_rate and rest_hold (a run's, or rs_default_sim_settings'). */
+void rs_motion_outcome_of(const rs_pose_sample *samples, const rs_motion_series *series,
+                          const rs_measured_impact *first_impact, const rs_sim_settings *settings,
+                          rs_motion_outcome *outcome);
 
 /* ---- comparison with a simulation ------------------------------------------------------ */
 

@@ -303,14 +303,14 @@ bool seq_advance_in_contact(run_context *c, rs_body_state *s, double *rest_timer
         seq_set_mode(c, MODE_FLIGHT);
         memset(c->touching, 0, sizeof c->touching);
     }
-    bool slow = rs_norm(s->velocity) < c->set->rest_speed &&
-                rs_norm(s->angular_velocity) < c->set->rest_rate;
-    if (slow && *rest_timer == 0.0) {
+    bool was_slow = *rest_timer > 0.0;
+    bool at_rest = rs_rest_step(c->set, h, rs_norm(s->velocity), rs_norm(s->angular_velocity),
+                                rest_timer);
+    if (!was_slow && *rest_timer > 0.0) {   /* slow from here: rest, if it holds */
         c->settled = *s;
         c->settled_roll = c->roll;
         c->settled_outcome = *o;
         c->settled_samples = c->run->sample_count;
     }
-    *rest_timer = slow ? *rest_timer + h : 0.0;
-    return *rest_timer >= c->set->rest_hold;
+    return at_rest;
 }

@@ -172,17 +172,41 @@ void seq_mark_trip(run_context *c, const rs_body_state *s, bool impact)
     memcpy(c->trip_position, s->position, sizeof c->trip_position);
 }
 
-static rs_rest_orientation rest_orientation(const rs_body_state *s, double roll)
+bool rs_rest_step(const rs_sim_settings *settings, double h, double speed, double rate,
+                  double *held)
 {
-    double R[9];
-    rs_quat_to_matrix(s->orientation, R);
-    double x_up = R[6];   /* the vehicle x axis's vertical component */
+    bool slow = speed < settings->rest_speed && rate < settings->rest_rate;
+    *held = slow ? *held + h : 0.0;
+    return slow && *held >= settings->rest_hold;   /* slow: also with a rest_hold of 0 */
+}
+
+int rs_quarter_turns(double roll) { return (int)lround(fabs(roll) / (0.5 * M_PI)); }
+
+rs_rest_orientation rs_rest_orientation_of(double x_up, double roll)
+{
     if (x_up < -0.7) return RS_REST_NOSE;
     if (x_up > 0.7) return RS_REST_TAIL;
     double a = wrap_angle(roll);
     if (fabs(a) <= 0.25 * M_PI) return RS_REST_WHEELS;
     if (fabs(a) >= 0.75 * M_PI) return RS_REST_ROOF;
     return a > 0.0 ? RS_REST_PASSENGER_SIDE : RS_REST_DRIVER_SIDE;
+}
+
+double rs_average_deceleration(double trip_speed, double duration)
+{
+    return duration > 0.0 ? trip_speed / duration : 0.0;
+}
+
+double rs_average_deceleration_distance(double trip_speed, double roll_distance)
+{
+    return roll_distance > 0.0 ? trip_speed * trip_speed / (2.0 * roll_distance) : 0.0;
+}
+
+static rs_rest_orientation rest_orientation(const rs_body_state *s, double roll)
+{
+    double R[9];
+    rs_quat_to_matrix(s->orientation, R);
+    return rs_rest_orientation_of(R[6], roll);   /* R[6]: the vehicle x axis's vertical part */
 }
 
 static uint64_t fnv1a(uint64_t hash, const void *data, size_t size)
@@ -232,7 +256,7 @@ void seq_finish_outcome(run_context *c, const rs_body_state *s, rs_run_end end)
     o->end = end;
     end_penetration(c, s, o);
     o->total_roll = c->roll;
-    o->quarter_turns = (int)lround(fabs(c->roll) / (0.5 * M_PI));
+    o->quarter_turns = rs_quarter_turns(c->roll);
     o->rest_orientation = rest_orientation(s, c->roll);
     const double *trip_position = c->tripped ? c->trip_position : s->position;
     o->rest = *s;
@@ -241,9 +265,9 @@ void seq_finish_outcome(run_context *c, const rs_body_state *s, rs_run_end end)
     o->travel_distance = hypot(s->position[0] - o->release.position[0],
                                s->position[1] - o->release.position[1]);
     o->duration = c->tripped ? s->time - o->trip_time : 0.0;
-    o->average_deceleration = o->duration > 0.0 ? o->trip_speed / o->duration : 0.0;
+    o->average_deceleration = rs_average_deceleration(o->trip_speed, o->duration);
     o->average_deceleration_distance =
-        o->roll_distance > 0.0 ? o->trip_speed * o->trip_speed / (2.0 * o->roll_distance) : 0.0;
+        rs_average_deceleration_distance(o->trip_speed, o->roll_distance);
     if (c->tripped && o->segment_count < RS_MAX_SEGMENTS) {   /* the last, partial segment */
         double span = s->time - c->segment_start_time;
         if (span > 0.0) {

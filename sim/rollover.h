@@ -128,6 +128,26 @@ typedef struct rs_run {
     char error[512];
 } rs_run;
 
+/* ---- how an outcome is counted (docs/sequence.md, "Counting") ---------------------------
+ * One definition for a simulated run (sim/outcome.c, sim/contact.c) and a measured one
+ * (rs_motion_outcome, sim/analysis.h). */
+
+/* Rest: one step of length h that ends with the CG at `speed` and the body turning at `rate`
+ * (m/s, rad/s). *held, how long the motion has been slow (under settings->rest_speed and
+ * rest_rate), grows by h when it is slow and is 0 otherwise; true once it has been slow for
+ * settings->rest_hold. Rest is at the start of that slow stretch. */
+bool rs_rest_step(const rs_sim_settings *settings, double h, double speed, double rate,
+                  double *held);
+/* round(|roll| / 90 deg) of the accumulated roll at rest. */
+int rs_quarter_turns(double roll);
+/* Nose or tail when the vehicle x axis's vertical component x_up is beyond +-0.7, else from the
+ * roll (45 deg either side of each): wheels, driver_side, roof, passenger_side. */
+rs_rest_orientation rs_rest_orientation_of(double x_up, double roll);
+/* trip speed / duration, and trip speed^2 / (2 roll distance): 0 when the duration or the
+ * distance is not > 0. m/s^2. */
+double rs_average_deceleration(double trip_speed, double duration);
+double rs_average_deceleration_distance(double trip_speed, double roll_distance);
+
 /* The roll angle of an orientation (world from vehicle, row-major), rad in (-pi, pi]: the angle
  * of the vehicle's z axis from up about l, the horizontal direction of its x axis (the
  * trajectory's roll column accumulates it); 0 with the nose straight up or down. */

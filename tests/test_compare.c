@@ -231,6 +231,83 @@ static void test_a_run_against_a_measured_trajectory(void **state)
     rs_plot_table_free(&t);
 }
 
+/* A measured file as older rollsim and other tools name its columns (t_s, x_m, roll_deg, ...,
+ * no units row) reads as the same file with a units row: the same comparison. */
+static void test_a_measured_file_with_units_in_its_names(void **state)
+{
+    fixture *f = *state;
+    char measured[256], old[256];
+    snprintf(measured, sizeof measured, "%s/trajectory.csv", f->run30);
+    snprintf(old, sizeof old, "%s/old-trajectory.csv", f->root);
+    char *text = read_whole_file(measured);
+    char *units = strchr(text, '\n') + 1, *data = strchr(units, '\n') + 1;
+    FILE *out = fopen(old, "w");
+    assert_non_null(out);
+    fprintf(out, "t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,qw,qx,qy,qz,vx_mps,vy_mps,vz_mps,"
+                 "roll_rate_degps,pitch_rate_degps,yaw_rate_degps,impact\n%s", data);
+    fclose(out);
+    free(text);
+    cli_run a = run_cli((const char *const[]){"compare", f->run30, measured, NULL});
+    cli_run b = run_cli((const char *const[]){"compare", f->run30, old, NULL});
+    assert_int_equal(a.status, 0);
+    assert_int_equal(b.status, 0);
+    /* The same from the outcome table on (the paths above it differ). */
+    assert_string_equal(strstr(a.out, "  outcome "), strstr(b.out, "  outcome "));
+    free_run(&a);
+    free_run(&b);
+}
+
+/* A planar measured motion at 100 Hz from 0 to 2.6 s (t_s, y_m, z_m, roll_deg): 2 m/s but
+ * still from still[2k] to still[2k + 1]. */
+static void write_motion(const char *path, const double *still, int intervals)
+{
+    FILE *out = fopen(path, "w");
+    assert_non_null(out);
+    fprintf(out, "t_s,y_m,z_m,roll_deg\n");
+    for (int i = 0; i <= 260; i++) {
+        double t = 0.01 * i, moving = t;
+        for (int k = 0; k < intervals; k++)
+            moving -= fmax(0.0, fmin(t, still[2 * k + 1]) - still[2 * k]);
+        fprintf(out, "%.2f,%.4f,1.0,0\n", t, 2.0 * moving);
+    }
+    fclose(out);
+}
+
+/* The measured rest is the run's rest rule (docs/sequence.md, "Counting"; rs_rest_step): slow
+ * under rest_speed and rest_rate for rest_hold, the rule of the run beside it. A stop of 0.3 s
+ * is rest at its start under the default 0.2 s hold, as a simulation would stop there; under
+ * the run's settings.rest_hold of 0.5 s it is not, and rest is where the motion ends. */
+static void test_measured_rest_is_the_runs_rest_rule(void **state)
+{
+    fixture *f = *state;
+    char measured[256], patient[256];
+    snprintf(measured, sizeof measured, "%s/stop-and-go.csv", f->root);
+    snprintf(patient, sizeof patient, "%s/hold-half-second", f->root);
+    write_motion(measured, (const double[]){1.0, 1.3, 1.6, 2.6}, 2);   /* stop, go, stop */
+    assert_int_equal(quiet_cli((const char *const[]){"run", SCENARIO, "--set",
+                                                     "settings.rest_hold=0.5s", "--out", patient,
+                                                     NULL}), 0);
+    const char *runs[2] = {f->run30, patient};
+    const double rest[2] = {1.04, 1.64};   /* the first sample whose +-40 ms is still */
+    for (int k = 0; k < 2; k++) {
+        rs_plot_table t;
+        char name[32];
+        snprintf(name, sizeof name, "rest-%d.csv", k);
+        compare_csv(f, runs[k], measured, name, &t);
+        assert_close(number(&t, row_of(&t, "outcome", "rest_time"), 4), rest[k], 1e-9);
+        rs_plot_table_free(&t);
+    }
+    cli_run run = run_cli((const char *const[]){"compare", patient, measured, NULL});
+    assert_contains(run.out, "rest where the CG stays under 0.05 m/s and the rates under");
+    assert_contains(run.out, "for 0.50 s");
+    free_run(&run);
+    /* The data ends 0.1 s after the motion stops: slow to its end, shorter than the hold. */
+    write_motion(measured, (const double[]){2.5, 2.6}, 1);
+    run = run_cli((const char *const[]){"compare", f->run30, measured, NULL});
+    assert_contains(run.out, "the data ends less than 0.20 s after it became slow");
+    free_run(&run);
+}
+
 static void test_plot_draws_the_overlaid_histories(void **state)
 {
     fixture *f = *state;
@@ -317,6 +394,8 @@ int main(void)
         cmocka_unit_test(test_30_and_32_mph_differ_by_their_summaries),
         cmocka_unit_test(test_csv_has_the_documented_columns),
         cmocka_unit_test(test_a_run_against_a_measured_trajectory),
+        cmocka_unit_test(test_a_measured_file_with_units_in_its_names),
+        cmocka_unit_test(test_measured_rest_is_the_runs_rest_rule),
         cmocka_unit_test(test_plot_draws_the_overlaid_histories),
         cmocka_unit_test(test_bad_inputs_are_errors_naming_them),
     };

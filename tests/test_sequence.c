@@ -811,9 +811,34 @@ static void test_default_rollover_is_plausible(void **state)
     free(sc);
 }
 
+/* The rest rule (docs/sequence.md, "Counting"), one definition for a run and a measurement:
+ * slow under both thresholds, rest once slow for rest_hold; a fast step starts again; with a
+ * rest_hold of 0 only a slow state is rest. */
+static void test_rest_is_slow_for_rest_hold(void **state)
+{
+    (void)state;
+    rs_sim_settings s = rs_default_sim_settings();   /* 0.05 m/s, 0.05 rad/s, 0.2 s */
+    double held = 0.0;
+    for (int i = 0; i < 19; i++) assert_false(rs_rest_step(&s, 0.01, 0.04, 0.04, &held));
+    assert_false(rs_rest_step(&s, 0.01, 0.06, 0.0, &held));   /* too fast: again from 0 */
+    assert_true(held == 0.0);
+    for (int i = 0; i < 19; i++) assert_false(rs_rest_step(&s, 0.01, 0.0, 0.04, &held));
+    assert_false(rs_rest_step(&s, 0.01, 0.0, 0.05, &held));   /* the rate at its limit */
+    for (int i = 0; i < 20; i++) rs_rest_step(&s, 0.01, 0.0, 0.0, &held);
+    assert_true(rs_rest_step(&s, 0.01, 0.0, 0.0, &held));
+    s.rest_hold = 0.0;
+    held = 0.0;
+    assert_false(rs_rest_step(&s, 0.01, 1.0, 0.0, &held));
+    assert_true(rs_rest_step(&s, 0.01, 0.0, 0.0, &held));
+    assert_int_equal(rs_quarter_turns(-271.0 * M_PI / 180.0), 3);
+    assert_int_equal(rs_rest_orientation_of(0.0, -271.0 * M_PI / 180.0), RS_REST_PASSENGER_SIDE);
+    assert_int_equal(rs_rest_orientation_of(-0.9, 0.0), RS_REST_NOSE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rest_is_slow_for_rest_hold),
         cmocka_unit_test(test_flight_follows_the_parabola),
         cmocka_unit_test(test_free_tumbling_conserves_angular_momentum),
         cmocka_unit_test(test_free_roll_turns_by_rate_times_time),

@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <math.h>
 #include <plplot.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -17,6 +18,7 @@
 #include "tools/atomic_file.h"
 #include "tools/cli.h"
 #include "tools/plot_internal.h"
+#include "tools/report.h"
 
 #define DEG (180.0 / M_PI)
 
@@ -33,21 +35,28 @@ void rs_help_compare(FILE *out)
     fprintf(out,
             "usage: rollsim compare A B [--csv FILE.csv] [--plot DIR] [--units si|us]\n\n"
             "A and B are run directories (rollsim run --out DIR), or one of them a measured\n"
-            "trajectory CSV as rollsim analyze reads it (t, x, y, z, roll, pitch, yaw, their units\n"
-            "in a row under the names, or in each name: t_s, x_m, roll_deg, ...). Prints the outcomes side by side with their\n"
-            "difference B - A: quarter-turns, rest orientation, roll and travel distance, trip\n"
-            "speed, decelerations (speed/time and v^2/2gd), duration, rest time, peak roll rate,\n"
-            "impact count; then the impacts matched by order (the first of A with the first of B,\n"
-            "...): time, part, roll, vy_i, vz_i, w_i, dVy, dVz, dw, each with B - A. A run's dV's\n"
-            "are its impact model's (the run's own table); against a measurement they are its net\n"
+            "trajectory CSV as rollsim analyze reads it (t, x, y, z, roll, pitch, yaw, their\n"
+            "units in a row under the names, or in each name: t_s, x_m, roll_deg, ...). Prints\n"
+            "the outcomes side by side with their difference B - A: quarter-turns, rest\n"
+            "orientation, roll and travel distance, trip speed, decelerations (speed/time and\n"
+            "v^2/2gd), duration, rest time, peak roll rate, impact count; then the impacts\n"
+            "matched by order (the first of A with the first of B, ...): time, part, roll, vy_i,\n"
+            "vz_i, w_i, dVy, dVz, dw, each with B - A. A run's dV's are its impact model's (the\n"
+            "run's own table); against a measurement they are its net\n"
             "change over dt (impacts.csv net_*), what a camera sees.\n\n"
-            "A measurement's outcome is made as a run's is (docs/sequence.md, \"Counting\"),\n"
-            "from the analysis of 'rollsim analyze' at its defaults (a 40 ms step; impacts where\n"
-            "the vertical force passes 1.5 W): the trip is its first impact's pre-impact time\n"
-            "(one step before it), rest the first sample after which the horizontal speed stays\n"
-            "under 0.05 m/s and the roll rate under 0.05 rad/s (else its last sample), times are\n"
-            "from its first sample, quarter-turns round(|roll at rest| / 90 deg). Its dV's span\n"
-            "the impact window plus two steps (see 'rollsim help analyze').\n\n"
+            "A measurement's outcome is counted by the simulator's own rules (docs/sequence.md,\n"
+            "\"Counting\"; one definition, sim/rollover.h, for both), on the analysis of\n"
+            "'rollsim analyze' at its defaults (a 40 ms step; impacts where the vertical force\n"
+            "passes 1.5 W): the trip, a run's first ground contact, is its first impact (the\n"
+            "window's start; the trip speed the horizontal speed of its pre-impact estimate, one\n"
+            "step before); rest is the first sample from which the CG speed stays under\n"
+            "rest_speed and the rates (roll, pitch, yaw) under rest_rate for rest_hold, those of\n"
+            "the run beside it (summary.json settings; 0.05 m/s, 0.05 rad/s, 0.2 s by default).\n"
+            "Data that ends slow but before rest_hold is at rest where it became slow, as far as\n"
+            "it shows; data that ends moving is NOT SEEN AT REST, its last sample taken. Times\n"
+            "are from the first sample; quarter-turns round(|roll at rest| / 90 deg), the rest\n"
+            "orientation from roll and pitch as a run's. Its dV's span the impact window plus\n"
+            "two steps (see 'rollsim help analyze').\n\n"
             "--csv FILE: the columns section, quantity, unit, a, b, difference (B - A; for a text\n"
             "'same' or 'differs'), section 'input' (the paths), 'outcome' or 'impact N', the\n"
             "numbers in the units of --units.\n"
@@ -113,7 +122,9 @@ typedef struct compared_side {
     bool measured;
     double outcome[OUTCOMES];          /* SI (rad/s for the roll rate, g for decelerations) */
     char rest[32];
-    double first_pre_time;             /* a measurement's trip: its first impact's pre time */
+    rs_sim_settings settings;          /* a run's rest rule (summary.json), which a measurement
+                                          set beside it is counted by */
+    rs_motion_end end;                 /* how a measurement ends */
     int impact_count;
     compared_impact *impacts;
     int sample_count;
@@ -189,6 +200,18 @@ static int read_outcomes(compared_side *s, char *err, size_t errlen)
         status = -1;
     }
     if (status == 0) snprintf(s->rest, sizeof s->rest, "%s", rest->valuestring);
+    /* The rest rule the run was counted by (an older summary without it: the defaults). */
+    const cJSON *settings = cJSON_GetObjectItemCaseSensitive(json, "settings");
+    static const struct { const char *key; size_t offset; } rule[] = {
+        {"rest_speed_mps", offsetof(rs_sim_settings, rest_speed)},
+        {"rest_rate_radps", offsetof(rs_sim_settings, rest_rate)},
+        {"rest_hold_s", offsetof(rs_sim_settings, rest_hold)}};
+    s->settings = rs_default_sim_settings();
+    for (size_t k = 0; k < sizeof rule / sizeof rule[0]; k++) {
+        const cJSON *item = cJSON_GetObjectItemCaseSensitive(settings, rule[k].key);
+        if (cJSON_IsNumber(item))
+            *(double *)((char *)&s->settings + rule[k].offset) = item->valuedouble;
+    }
     cJSON_Delete(json);
     return status;
 }
@@ -246,37 +269,19 @@ static int read_run_dir(compared_side *s, bool net, char *err, size_t errlen)
 
 /* ---- a measurement: the outcome as a run counts it ----------------------------------------- */
 
-static rs_rest_orientation orientation_of_roll(double roll)
-{
-    double a = remainder(roll, 2.0 * M_PI);
-    if (fabs(a) <= 0.25 * M_PI) return RS_REST_WHEELS;
-    if (fabs(a) >= 0.75 * M_PI) return RS_REST_ROOF;
-    return a > 0.0 ? RS_REST_PASSENGER_SIDE : RS_REST_DRIVER_SIDE;
-}
-
-/* The estimate nearest time t that has a velocity, or -1. */
-static int estimate_at(const rs_motion_series *series, double t)
-{
-    int best = -1;
-    for (int i = 0; i < series->count; i++)
-        if (series->estimates[i].has_velocity &&
-            (best < 0 || fabs(series->estimates[i].time - t) <
-                             fabs(series->estimates[best].time - t)))
-            best = i;
-    return best;
-}
-
+/* Its impacts as rollsim analyze finds them at its defaults; the first into *first. */
 static void measured_impacts(compared_side *s, const rs_motion_series *series,
-                             const rs_pose_sample *samples, int n)
+                             const rs_pose_sample *samples, int n, rs_measured_impact *first)
 {
     enum { MAX_WINDOWS = 64 };
     rs_impact_window windows[MAX_WINDOWS];
-    int found = rs_find_impact_windows(series, 1.5, windows, MAX_WINDOWS);
+    int found = rs_find_impact_windows(series, rs_default_motion_def().force_threshold, windows,
+                                       MAX_WINDOWS);
     for (int w = 0; w < found && w < MAX_WINDOWS; w++) {
         rs_measured_impact m;
         char message[256];
         if (rs_measure_impact(series, windows[w], &m, message, sizeof message) != 0) continue;
-        if (s->impact_count == 0) s->first_pre_time = m.pre_time;
+        if (s->impact_count == 0) *first = m;
         compared_impact *c = &s->impacts[s->impact_count++];
         int at = 0;
         while (at + 1 < n && samples[at + 1].time <= m.window.start) at++;
@@ -288,53 +293,30 @@ static void measured_impacts(compared_side *s, const rs_motion_series *series,
     }
 }
 
-/* Rest: the first sample after which the motion stays under rollsim's rest speeds. */
-static int rest_index(const rs_motion_series *series)
-{
-    int rest = series->count - 1;
-    for (int i = series->count - 1; i >= 0; i--) {
-        const rs_motion_estimate *e = &series->estimates[i];
-        if (!e->has_velocity) continue;
-        if (e->horizontal_speed.value > 0.05 || fabs(e->rate[0].value) > 0.05) break;
-        rest = i;
-    }
-    return rest;
-}
-
+/* rs_motion_outcome_of (sim/analysis.h): trip, rest and the rest counted as a run's are. */
 static void measured_outcome(compared_side *s, const rs_motion_series *series,
-                             const rs_pose_sample *samples)
+                             const rs_pose_sample *samples, const rs_measured_impact *first,
+                             const rs_sim_settings *settings)
 {
-    double start = samples[0].time;
-    double trip_time = s->impact_count > 0 ? s->first_pre_time : start;
-    int trip = estimate_at(series, trip_time), rest = rest_index(series);
-    int trip_sample = 0;
-    while (trip_sample + 1 < series->count && samples[trip_sample + 1].time <= trip_time) trip_sample++;
-    const rs_pose_sample *at_rest = &samples[rest], *at_trip = &samples[trip_sample];
-    double trip_speed = trip >= 0 ? series->estimates[trip].horizontal_speed.value : NAN;
-    double duration = at_rest->time - at_trip->time;
-    double roll_distance = hypot(at_rest->position[0] - at_trip->position[0],
-                                 at_rest->position[1] - at_trip->position[1]);
-    double peak = 0.0;
-    for (int i = 0; i < series->count; i++)
-        if (series->estimates[i].has_velocity && series->estimates[i].time >= trip_time)
-            peak = fmax(peak, fabs(series->estimates[i].rate[0].value));
+    rs_motion_outcome o;
+    rs_motion_outcome_of(samples, series, s->impact_count > 0 ? first : NULL, settings, &o);
     const double g = RS_STANDARD_GRAVITY;
-    s->outcome[OUT_QUARTER_TURNS] = lround(fabs(at_rest->roll) / (0.5 * M_PI));
-    s->outcome[OUT_ROLL_DISTANCE] = roll_distance;
-    s->outcome[OUT_TRAVEL_DISTANCE] = hypot(at_rest->position[0] - samples[0].position[0],
-                                            at_rest->position[1] - samples[0].position[1]);
-    s->outcome[OUT_TRIP_SPEED] = trip_speed;
-    s->outcome[OUT_DECELERATION] = duration > 0.0 ? trip_speed / duration / g : NAN;
-    s->outcome[OUT_DECELERATION_DISTANCE] =
-        roll_distance > 0.0 ? trip_speed * trip_speed / (2.0 * g * roll_distance) : NAN;
-    s->outcome[OUT_DURATION] = duration;
-    s->outcome[OUT_REST_TIME] = at_rest->time - start;
-    s->outcome[OUT_PEAK_ROLL_RATE] = peak;
+    s->outcome[OUT_QUARTER_TURNS] = o.quarter_turns;
+    s->outcome[OUT_ROLL_DISTANCE] = o.roll_distance;
+    s->outcome[OUT_TRAVEL_DISTANCE] = o.travel_distance;
+    s->outcome[OUT_TRIP_SPEED] = o.trip_speed;
+    s->outcome[OUT_DECELERATION] = o.average_deceleration / g;
+    s->outcome[OUT_DECELERATION_DISTANCE] = o.average_deceleration_distance / g;
+    s->outcome[OUT_DURATION] = o.duration;
+    s->outcome[OUT_REST_TIME] = o.rest_time;
+    s->outcome[OUT_PEAK_ROLL_RATE] = o.peak_roll_rate;
     s->outcome[OUT_IMPACT_COUNT] = s->impact_count;
-    snprintf(s->rest, sizeof s->rest, "%s", rs_rest_orientation_name(orientation_of_roll(at_rest->roll)));
+    s->end = o.end;
+    snprintf(s->rest, sizeof s->rest, "%s", rs_rest_orientation_name(o.rest_orientation));
 }
 
-static int read_measurement(compared_side *s, char *err, size_t errlen)
+static int read_measurement(compared_side *s, const rs_sim_settings *settings, char *err,
+                            size_t errlen)
 {
     rs_pose_sample *samples;
     int n;
@@ -349,12 +331,14 @@ static int read_measurement(compared_side *s, char *err, size_t errlen)
         return -1;
     }
     s->measured = true;
+    s->settings = *settings;
     s->impacts = calloc(64, sizeof *s->impacts);
     if (!s->impacts || make_histories(s, n) != 0) {
         status = rs_error(err, errlen, "%s: out of memory", s->path);
     } else {
-        measured_impacts(s, &series, samples, n);
-        measured_outcome(s, &series, samples);
+        rs_measured_impact first;
+        measured_impacts(s, &series, samples, n, &first);
+        measured_outcome(s, &series, samples, &first, settings);
         for (int i = 0; i < n; i++) {
             const rs_motion_estimate *e = &series.estimates[i];
             s->t[i] = samples[i].time;
@@ -376,14 +360,18 @@ static bool is_directory(const char *path, int *error)
     return *error == 0 && S_ISDIR(st.st_mode);
 }
 
-static int read_side(compared_side *s, bool other_measured, char *err, size_t errlen)
+/* other: the other side, read already when it is a run directory (its rest rule counts a
+ * measurement), else NULL. */
+static int read_side(compared_side *s, const compared_side *other, bool other_measured,
+                     char *err, size_t errlen)
 {
     int error;
     if (is_directory(s->path, &error)) return read_run_dir(s, other_measured, err, errlen);
     if (error)
         return rs_error(err, errlen, "%s: %s (expected a run directory of 'rollsim run --out DIR' "
                         "or a measured trajectory CSV)", s->path, strerror(error));
-    return read_measurement(s, err, errlen);
+    rs_sim_settings defaults = rs_default_sim_settings();
+    return read_measurement(s, other ? &other->settings : &defaults, err, errlen);
 }
 
 /* ---- printing --------------------------------------------------------------------------- */
@@ -401,11 +389,33 @@ static void bracketed_unit(char *out, size_t size, rs_plot_quantity q, rs_unit_s
     else if (size > 0) out[0] = '\0';
 }
 
+/* How a measurement's trip and rest were found, and how it ends. */
+static void print_measured_rules(FILE *out, const compared_side *m, rs_unit_system u)
+{
+    if (!m) return;
+    char speed[48], rate[48], hold[48];
+    fprintf(out, "%s, measured, counted as a run is (docs/sequence.md, \"Counting\"):\n  the trip "
+                 "at its first impact, rest where the CG stays under %s and the rates under %s "
+                 "for %s\n", m->path,
+            rs_format_quantity(speed, sizeof speed, m->settings.rest_speed, RS_DIM_SPEED, u, 2),
+            rs_format_quantity(rate, sizeof rate, m->settings.rest_rate, RS_DIM_ANGULAR_RATE, u, 1),
+            rs_format_quantity(hold, sizeof hold, m->settings.rest_hold, RS_DIM_TIME, u, 2));
+    if (m->end == RS_MOTION_SLOW_AT_END)
+        fprintf(out, "  the data ends less than %s after it became slow: rest there, as far as "
+                     "the data shows\n", hold);
+    else if (m->end == RS_MOTION_MOVING_AT_END)
+        fprintf(out, "  NOT SEEN AT REST: the data ends before the motion is slow (its last "
+                     "velocity, a step before its end, is not); its figures are of its last "
+                     "sample\n");
+}
+
 static void print_outcomes(FILE *out, const compared_side *a, const compared_side *b,
                            rs_unit_system u)
 {
-    fprintf(out, "A: %s%s\nB: %s%s\n\n", a->path, a->measured ? " (measured)" : "", b->path,
+    fprintf(out, "A: %s%s\nB: %s%s\n", a->path, a->measured ? " (measured)" : "", b->path,
             b->measured ? " (measured)" : "");
+    print_measured_rules(out, a->measured ? a : b->measured ? b : NULL, u);
+    fputc('\n', out);
     fprintf(out, "  %-28s %-8s %12s %12s %12s\n", "outcome", "", "A", "B", "B - A");
     for (int k = 0; k < OUTCOMES; k++) {
         char unit[24];
@@ -663,11 +673,17 @@ int rs_cmd_compare(int argc, char **argv, FILE *out, FILE *err)
         return RS_EXIT_USAGE;
     }
     char message[8400];
-    for (int s = 0; s < 2 && status == RS_EXIT_OK; s++)
-        if (read_side(&sides[s], !directory[1 - s] && !error[1 - s], message, sizeof message) != 0) {
+    /* The run directories first: a measurement is counted by the rest rule of the run beside
+     * it. */
+    for (int k = 0; k < 2 && status == RS_EXIT_OK; k++) {
+        int s = directory[0] ? k : 1 - k;
+        const compared_side *other = k == 1 && directory[1 - s] ? &sides[1 - s] : NULL;
+        if (read_side(&sides[s], other, !directory[1 - s] && !error[1 - s], message,
+                      sizeof message) != 0) {
             fprintf(err, "rollsim compare: %s\n", message);
             status = RS_EXIT_FAILURE;
         }
+    }
     if (status == RS_EXIT_OK) {
         print_outcomes(out, &sides[0], &sides[1], units);
         print_impacts(out, &sides[0], &sides[1], units);
