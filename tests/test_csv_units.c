@@ -73,33 +73,45 @@ static void read_cells(const char *path, rs_csv_cells *cells)
     if (rs_csv_read(path, cells, message, sizeof message) != 0) fail_msg("%s", message);
 }
 
+/* text written to root/name, read as a CSV rollsim reads it. */
+static void cells_of(const char *root, const char *name, const char *text, rs_csv_cells *cells)
+{
+    char path[128];
+    write_text(join(root, name, path, sizeof path), text);
+    read_cells(path, cells);
+}
+
+/* The quantity base in a unit of dim is the column `column`, its SI scale `scale`. */
+static void assert_unit_column(const rs_csv_cells *cells, const char *base, rs_dimension dim,
+                               int column, double scale)
+{
+    double found = NAN;
+    assert_int_equal(rs_csv_unit_column(cells, base, dim, &found), column);
+    assert_close(found, scale, 1e-12 * scale);
+}
+
 /* rollsim's own second row ("1" for numbers without a unit, empty for text, "N s", "%") is a
  * units row and leaves the rows; a row of numbers, or of "1"s alone, is data. */
 static void test_units_row_is_told_from_data(void **state)
 {
-    char path[128];
-    join(*state, "units.csv", path, sizeof path);
-    write_text(path, "impact,part,pz,de_share,x,r\n1,,lbf s,%,ft,in\n1,roof,200,12.5,3,40\n");
     rs_csv_cells cells;
-    read_cells(path, &cells);
+    cells_of(*state, "units.csv",
+             "impact,part,pz,de_share,x,r\n1,,lbf s,%,ft,in\n1,roof,200,12.5,3,40\n", &cells);
     assert_non_null(cells.units);
     assert_int_equal(cells.rows, 2);   /* the header and one row of data */
     assert_string_equal(rs_csv_unit(&cells, 2), "lbf s");
     assert_null(rs_csv_unit(&cells, 1));
     assert_string_equal(rs_csv_text(&cells, 1, 1), "roof");
     assert_int_equal(rs_csv_line(&cells, 1), 3);
+    assert_unit_column(&cells, "x", RS_DIM_LENGTH, 4, 0.3048);
+    assert_unit_column(&cells, "r", RS_DIM_LENGTH, 5, 0.0254);
     double scale;
-    assert_int_equal(rs_csv_unit_column(&cells, "x", RS_DIM_LENGTH, &scale), 4);
-    assert_close(scale, 0.3048, 1e-12);
-    assert_int_equal(rs_csv_unit_column(&cells, "r", RS_DIM_LENGTH, &scale), 5);
-    assert_close(scale, 0.0254, 1e-12);
     assert_int_equal(rs_csv_unit_column(&cells, "x", RS_DIM_SPEED, &scale), -1);
     assert_int_equal(rs_csv_impulse_column(&cells, "pz", &scale), 2);
     assert_close(scale, 4.4482216152605, 1e-9);
     rs_csv_free(&cells);
 
-    write_text(path, "t,x,flag\n1,1,1\n2,2,0\n");
-    read_cells(path, &cells);
+    cells_of(*state, "data.csv", "t,x,flag\n1,1,1\n2,2,0\n", &cells);
     assert_null(cells.units);
     assert_int_equal(cells.rows, 3);
     assert_int_equal(rs_csv_line(&cells, 1), 2);
@@ -109,20 +121,15 @@ static void test_units_row_is_told_from_data(void **state)
 /* An older file's unit in the name reads as the units row does. */
 static void test_unit_in_the_name_still_reads(void **state)
 {
-    char path[128];
-    join(*state, "old.csv", path, sizeof path);
-    write_text(path, "t_s,x_ft,vy_i_mph,average_deceleration_g,pz_lbfs\n0,1,2,0.4,5\n");
     rs_csv_cells cells;
-    read_cells(path, &cells);
+    cells_of(*state, "old.csv", "t_s,x_ft,vy_i_mph,average_deceleration_g,pz_lbfs\n0,1,2,0.4,5\n",
+             &cells);
     assert_null(cells.units);
+    assert_unit_column(&cells, "x", RS_DIM_LENGTH, 1, 0.3048);
+    assert_unit_column(&cells, "vy_i", RS_DIM_SPEED, 2, 0.44704);
+    assert_unit_column(&cells, "average_deceleration", RS_DIM_ACCELERATION, 3,
+                       RS_STANDARD_GRAVITY);
     double scale;
-    assert_int_equal(rs_csv_unit_column(&cells, "x", RS_DIM_LENGTH, &scale), 1);
-    assert_close(scale, 0.3048, 1e-12);
-    assert_int_equal(rs_csv_unit_column(&cells, "vy_i", RS_DIM_SPEED, &scale), 2);
-    assert_close(scale, 0.44704, 1e-12);
-    assert_int_equal(rs_csv_unit_column(&cells, "average_deceleration", RS_DIM_ACCELERATION,
-                                        &scale), 3);
-    assert_close(scale, RS_STANDARD_GRAVITY, 1e-12);
     assert_int_equal(rs_csv_impulse_column(&cells, "pz", &scale), 4);
     rs_csv_free(&cells);
 }

@@ -58,13 +58,13 @@ void rs_help_export(FILE *out)
             "the vehicle node's children at their fixed places in the vehicle frame. Metres.\n\n"
             "csv-anim: DIR/animation.csv: the header Time,X,Y,Z,Roll,Pitch,Yaw, the same with\n"
             "--units us, over a row of units s,m,m,m,deg,deg,deg (ft with --units us; pandas:\n"
-            "pd.read_csv(path, skiprows=[1])), and one row per trajectory sample. Time in s; X, Y, Z the CG in the world frame; Roll, Pitch, Yaw in\n"
-            "deg: intrinsic z-y-x Euler angles (yaw about Z, then pitch about the new Y, then roll\n"
-            "about the new X: R = Rz(Yaw) Ry(Pitch) Rx(Roll)), which is Blender's 'XYZ' Euler\n"
-            "rotation mode; Roll and Yaw are unwrapped (continuous past +-180 deg). They are the\n"
-            "orientation's Euler angles, from the qw..qz columns of trajectory.csv; roll of\n"
-            "trajectory.csv is rollsim's accumulated roll, which matches Roll only while pitch\n"
-            "stays small.\n\n");
+            "pd.read_csv(path, skiprows=[1])), and one row per trajectory sample. Time in s;\n"
+            "X, Y, Z the CG in the world frame; Roll, Pitch, Yaw in deg: intrinsic z-y-x Euler\n"
+            "angles (yaw about Z, then pitch about the new Y, then roll about the new X:\n"
+            "R = Rz(Yaw) Ry(Pitch) Rx(Roll)), which is Blender's 'XYZ' Euler rotation mode; Roll\n"
+            "and Yaw are unwrapped (continuous past +-180 deg). They are the orientation's Euler\n"
+            "angles, from the qw..qz columns of trajectory.csv; roll of trajectory.csv is\n"
+            "rollsim's accumulated roll, which matches Roll only while pitch stays small.\n\n");
     rs_option_value values[EXPORT_OPTION_COUNT];
     rs_option_set set = {"export", export_options, EXPORT_OPTION_COUNT, values, {0}, 0};
     rs_print_option_help(&set, out);

@@ -566,7 +566,7 @@ static void put_robustness(FILE *out, const rs_report_inputs *in)
 /* ---- the impact table ------------------------------------------------------------------------ */
 
 typedef struct impact_column {
-    const char *base;          /* impacts.csv's name before the unit */
+    const char *base;          /* impacts.csv's column (its unit in the units row) */
     rs_plot_quantity q;
     const char *title;         /* HTML */
     int decimals;
