@@ -1,7 +1,8 @@
 /* Reading measured impacts from a CSV laid out like tests/data/impacts-2008-01-0178.csv:
  * one impact per row, the unit in each column name's last word (vy_i_mph, w_i_degps, r_min_in,
- * dt_s, weight_lb, video_de_ftlb). Columns may come in any order and in other units
- * (vy_i_mps, r_min_m, mass_kg). */
+ * dt_s, weight_lb, video_de_ftlb) or, as rollsim writes its CSVs, in a units row under names
+ * without one (vy_i over mph; tools/csv_cells.h). Columns may come in any order and in other
+ * units (vy_i_mps, r_min_m, mass_kg). */
 #ifndef ROLLSIM_TOOLS_IMPACT_TABLE_H
 #define ROLLSIM_TOOLS_IMPACT_TABLE_H
 
