@@ -95,12 +95,12 @@ static const char *in_dir(const char *name)
     return path;
 }
 
-/* trajectory.csv's columns by name, into the.row. */
+/* trajectory.csv's columns by name, into the.row (SI: the units row says s, m, deg). */
 static void read_trajectory(void)
 {
     char *text = read_text(in_dir("trajectory.csv"));
-    static const char *const names[COLUMNS] = {"t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg",
-                                               "yaw_deg", "qw", "qx", "qy", "qz"};
+    static const char *const names[COLUMNS] = {"t", "x", "y", "z", "roll", "pitch",
+                                               "yaw", "qw", "qx", "qy", "qz"};
     int index[COLUMNS];
     char *line = text, *end = strchr(line, '\n');
     assert_non_null(end);
@@ -116,6 +116,11 @@ static void read_trajectory(void)
         }
         if (index[c] < 0) fail_msg("trajectory.csv lacks %s: %s", names[c], line);
     }
+    line = end + 1;
+    end = strchr(line, '\n');
+    assert_non_null(end);
+    *end = '\0';
+    assert_int_equal(strncmp(line, "s,m,m,m,deg,deg,deg,1,1,1,1,", 28), 0);
     int capacity = 0;
     for (line = end + 1; *line; line = end + 1) {
         end = strchr(line, '\n');
@@ -788,13 +793,13 @@ static void check_csv_anim(const char *file, double length_unit, const char *uni
     char **lines = malloc((size_t)max * sizeof *lines);
     assert_non_null(lines);
     int n = split_lines(text, lines, max);
-    /* One header row with the units in the names (what pandas.read_csv takes by default),
+    /* The names, the same in any unit system; the units under them (pandas: skiprows=[1]);
      * then a row per sample. */
-    char header[96];
-    snprintf(header, sizeof header, "Time_s,X_%s,Y_%s,Z_%s,Roll_deg,Pitch_deg,Yaw_deg", unit_name,
-             unit_name, unit_name);
-    assert_string_equal(lines[0], header);
-    assert_int_equal(n - 1, the.rows);
+    char units[96];
+    snprintf(units, sizeof units, "s,%s,%s,%s,deg,deg,deg", unit_name, unit_name, unit_name);
+    assert_string_equal(lines[0], "Time,X,Y,Z,Roll,Pitch,Yaw");
+    assert_string_equal(lines[1], units);
+    assert_int_equal(n - 2, the.rows);
 
     /* Rows against the trajectory: time and position; pitch and yaw (mod 360) as there; the
      * three angles composed in the stated order give the trajectory's quaternion. */
@@ -802,7 +807,7 @@ static void check_csv_anim(const char *file, double length_unit, const char *uni
     for (int k = 0; k < 5; k++) {
         int i = picks[k];
         double v[7], q[4];
-        parse_row(lines[1 + i], v);
+        parse_row(lines[2 + i], v);
         const double *row = the.row[i];
         assert_close(v[0], row[0], 1e-9);
         for (int a = 0; a < 3; a++) assert_close(v[1 + a], row[1 + a] / length_unit, 2e-6);
@@ -821,9 +826,32 @@ static void check_csv_anim(const char *file, double length_unit, const char *uni
     free(text);
 }
 
-/* One title for a run with overrides: the scenario's name and the --set in brackets, in the
- * printed report, summary.json's "title" (its "scenario" still the scenario's own name), the
- * plot headings, the HTML report and the glTF scene. */
+/* "rollsim args" as JSON (the caller deletes it). */
+static cJSON *run_json(const char *const *args)
+{
+    cli_run run = run_cli(args);
+    assert_succeeded(&run);
+    cJSON *json = cJSON_Parse(run.out);
+    assert_non_null(json);
+    free_run(&run);
+    return json;
+}
+
+/* The title a reconstructionist's case file takes from a run of the J2114 scenario ("..., 31 mph")
+ * at another speed: the run's own speed in the name's place, the --set in brackets. */
+static void expected_title(const char *name, const char *from, const char *to,
+                           const char *overrides, char *out, size_t size)
+{
+    const char *at = strstr(name, from);
+    if (!at) fail_msg("the scenario's name '%s' has no '%s'", name, from);
+    int n = snprintf(out, size, "%.*s%s%s (%s)", (int)(at - name), name, to, at + strlen(from),
+                     overrides);
+    assert_true(n > 0 && (size_t)n < size);
+}
+
+/* One title for a run with overrides: the scenario's name at the run's speed and the --set in
+ * brackets, in the printed report, summary.json's "title" (its "scenario" still the scenario's
+ * own name), the plot headings, the HTML report and the glTF scene; none says 31 mph. */
 static void test_run_title_names_the_overrides(void **state)
 {
     (void)state;
@@ -836,7 +864,8 @@ static void test_run_title_names_the_overrides(void **state)
     char message[1024], expected[RS_RUN_TITLE_MAX];
     assert_non_null(sc);
     assert_int_equal(rs_scenario_load(RUN_SCENARIO, NULL, 0, sc, message, sizeof message), 0);
-    snprintf(expected, sizeof expected, "%s (launch.speed=33.5mph)", sc->name);
+    expected_title(sc->name, "31 mph", "33.5 mph", set, expected, sizeof expected);
+    assert_null(strstr(expected, "31 mph"));
     assert_true(strncmp(run.out, expected, strlen(expected)) == 0);
     assert_int_equal(run.out[strlen(expected)], '\n');
     free_run(&run);
@@ -879,8 +908,54 @@ static void test_run_title_names_the_overrides(void **state)
     char *apostrophe = strchr(heading, '\'');   /* "driver's": HTML-escaped in the page */
     if (apostrophe) *apostrophe = '\0';
     assert_contains(text, heading);
-    assert_contains(text, "(launch.speed=33.5mph)</title>");
+    assert_contains(text, "33.5 mph (launch.speed=33.5mph)</title>");
+    assert_contains(text, "data-key=\"title\">SAE J2114");
+    /* 31 mph only where the page gives the scenario's own name, so labelled. */
+    char *own = strstr(text, "31 mph");
+    assert_non_null(own);
+    assert_null(strstr(own + 1, "31 mph"));
+    *own = '\0';
+    const char *cell = "<td data-key=\"scenario\">";
+    assert_int_equal(strncmp(strrchr(text, '<'), cell, strlen(cell)), 0);
     free(text);
+
+    /* An override that is not the speed leaves the name's speed as it is; a speed in other
+     * units is said in the name's. */
+    const char *friction = "vehicle.contact.roof.friction=0.2";
+    cJSON *json = run_json((const char *const[]){"run", RUN_SCENARIO, "--set", friction,
+                                                  "--json", NULL});
+    snprintf(expected, sizeof expected, "%s (%s)", sc->name, friction);
+    assert_string_equal(string_of(json, "title"), expected);
+    cJSON_Delete(json);
+    json = run_json((const char *const[]){"run", RUN_SCENARIO, "--set", "launch.speed=15m/s",
+                                          "--json", NULL});
+    snprintf(title, sizeof title, "%.2f mph", 15.0 / MPH);   /* 33.55 mph */
+    expected_title(sc->name, "31 mph", title, "launch.speed=15m/s", expected, sizeof expected);
+    assert_string_equal(string_of(json, "title"), expected);
+    cJSON_Delete(json);
+    free(sc);
+}
+
+/* A scenario of an initial state: initial.velocity sets its speed, the horizontal one. */
+static void test_run_title_of_an_initial_state_says_its_speed(void **state)
+{
+    (void)state;
+    const char *scenario = ROLLSIM_CONFIGS "/scenarios/curb-trip-sedan.yaml";
+    const char *set = "initial.velocity=[0, 30 mph, 0]";
+    rs_scenario *sc = malloc(sizeof *sc);
+    char message[1024], expected[RS_RUN_TITLE_MAX];
+    assert_non_null(sc);
+    assert_int_equal(rs_scenario_load(scenario, NULL, 0, sc, message, sizeof message), 0);
+    expected_title(sc->name, "25 mph", "30 mph", set, expected, sizeof expected);
+    cJSON *json = run_json((const char *const[]){"run", scenario, "--set", set,
+                                                  "--set", "settings.max_time=0.5s", "--json",
+                                                  NULL});
+    char with_time[RS_RUN_TITLE_MAX + 32];
+    int n = snprintf(with_time, sizeof with_time, "%.*s, settings.max_time=0.5s)",
+                     (int)strlen(expected) - 1, expected);
+    assert_true(n > 0 && (size_t)n < sizeof with_time);
+    assert_string_equal(string_of(json, "title"), with_time);
+    cJSON_Delete(json);
     free(sc);
 }
 
@@ -927,9 +1002,9 @@ static void test_old_trajectory_without_quaternions(void **state)
     snprintf(path, sizeof path, "%s/animation.csv", dir);
     char *text = read_text(path);
     char *lines[8];
-    assert_int_equal(split_lines(text, lines, 8), 5);
+    assert_int_equal(split_lines(text, lines, 8), 6);
     double v[7];
-    parse_row(lines[4], v);
+    parse_row(lines[5], v);
     const double expected[7] = {0.002, 2.0 * FOOT, 0.0, 4.0 * FOOT, -200.0, 0.0, 10.0};
     for (int i = 0; i < 7; i++) assert_close(v[i], expected[i], 2e-4);
     free(text);
@@ -1036,6 +1111,7 @@ int main(void)
         cmocka_unit_test(test_gltf_json_with_embedded_buffer),
         cmocka_unit_test(test_export_uses_the_runs_overrides),
         cmocka_unit_test(test_run_title_names_the_overrides),
+        cmocka_unit_test(test_run_title_of_an_initial_state_says_its_speed),
         cmocka_unit_test(test_csv_anim_header_rows_and_values),
         cmocka_unit_test(test_csv_anim_units_us_gives_feet),
         cmocka_unit_test(test_old_trajectory_without_quaternions),

@@ -67,11 +67,12 @@ void rs_help_calibrate(FILE *out)
             "    - {impact: 1, time: {value: 0.16 s, uncertainty: 0.02 s},\n"
             "       vy: {value: 29.5 mph, uncertainty: 0.7 mph}, vz: ..., w: ..., dvy: ..., dvz: ..., dw: ...}\n\n"
             "TARGETS.csv: measured impacts, one row each in order, laid out like\n"
-            "tests/data/impacts-2008-01-0178.csv or 'rollsim analyze --csv' (the unit in each\n"
-            "column name): vy_i, vz_i, w_i, video_dvy, video_dvz, video_dw, each with its\n"
-            "uncertainty (vy_i_unc, vz_i_unc, w_i_unc, dvy_unc, dvz_unc, dw_unc). With analyze's\n"
-            "dt_s, window_start_s and pre_s the simulation is referred by free flight to the\n"
-            "measurement: v_z,i by +g (window start - pre), dVz by -g (dt_s - dt).\n\n"
+            "tests/data/impacts-2008-01-0178.csv or 'rollsim analyze --csv' (the units in a row\n"
+            "under the names, or in each name: vy_i_mph): vy_i, vz_i, w_i, video_dvy, video_dvz,\n"
+            "video_dw, each with its uncertainty (vy_i_unc, vz_i_unc, w_i_unc, dvy_unc, dvz_unc,\n"
+            "dw_unc). With analyze's dt, window_start and pre the simulation is referred by free\n"
+            "flight to the measurement: v_z,i by +g (window start - pre), dVz by -g (dt - the\n"
+            "impact's dt).\n\n"
             "LIBRARY.yaml: one parameter set fitted to several tests together:\n"
             "  tests:\n"
             "    - name: sae-2008-01-0178-ford-31mph\n"
@@ -212,7 +213,7 @@ static int read_csv_targets(const char *path, test_case *cal, char *err, size_t 
                 status = rs_csv_number(&t, path, row, u, unc_scale, &x->uncertainty, err, errlen);
             if (status == 0 && !(x->uncertainty > 0.0))
                 status = rs_error(err, errlen, "%s: line %d: column '%s': the uncertainty must "
-                                  "be > 0", path, row + 1, t.cells[0][u]);
+                                  "be > 0", path, rs_csv_line(&t, row), t.cells[0][u]);
             if (columns[k].kind == T_IMPACT_VZ) x->lead = lead;
             if (columns[k].kind == T_IMPACT_DVZ) x->span = span;
             if (status == 0) cal->target_count++;

@@ -35,11 +35,13 @@ void rs_help_sweep(FILE *out)
             "                     [--set KEY=VALUE ...] [--out FILE.csv] [--threads N]\n"
             "       rollsim sweep SWEEP.yaml [options as above, added to the file's]\n\n"
             "Runs the scenario over the grid of the --vary values (the Cartesian product of all of\n"
-            "them) and writes one CSV row per run: the varied values, then the outcome (status,\n"
-            "quarter_turns, rest_orientation, roll_distance_m, travel_distance_m, duration_s,\n"
-            "trip_speed_mps, average_deceleration_g, peak_roll_rate_degps, impact_count, end,\n"
-            "state_hash, and the reason for a failed run). Any path of 'rollsim run --set' can be\n"
-            "varied; values keep their unit. Prints a digest of how the quarter-turns change.\n"
+            "them) and writes one CSV row per run, under the names and a row of their units\n"
+            "(SI whatever --units says): the varied values (each key over the unit it was typed\n"
+            "in), then the outcome (status, quarter_turns, rest_orientation, roll_distance [m],\n"
+            "travel_distance [m], duration [s], trip_speed [m/s], average_deceleration [g],\n"
+            "peak_roll_rate [deg/s], impact_count, end, state_hash, and the reason for a failed\n"
+            "run; pandas: pd.read_csv(FILE, skiprows=[1])). Any path of 'rollsim run --set' can\n"
+            "be varied; values keep their unit. Prints a digest of how the quarter-turns change.\n"
             "Results are the same, byte for byte, for any number of threads.\n\n"
             "A sweep file (YAML; configs/sweeps/) keeps a sweep to run again: its top level has\n"
             "  scenario: PATH          the scenario, relative to the sweep file\n"
@@ -131,13 +133,10 @@ static int read_grid(const rs_option_set *set, sweep_grid *g, FILE *err)
 static void write_header(FILE *out, const void *data)
 {
     const sweep_grid *g = data;
-    for (int v = 0; v < g->count; v++) {
-        fprintf(out, v ? "," : "");
-        if (g->vary[v].unit[0]) fprintf(out, "%s[%s]", g->vary[v].key, g->vary[v].unit);
-        else fprintf(out, "%s", g->vary[v].key);
-    }
-    rs_write_outcome_header(out);
-    fprintf(out, "\n");
+    rs_csv_heading inputs[MAX_VARIES];
+    for (int v = 0; v < g->count; v++)
+        inputs[v] = rs_batch_input_heading(g->vary[v].key, g->vary[v].unit);
+    rs_write_batch_header(out, inputs, g->count);
 }
 
 static void write_inputs(FILE *out, const void *data, long row)

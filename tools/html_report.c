@@ -243,7 +243,9 @@ static void put_identity(FILE *out, const rs_report_inputs *in)
     text_row(out, "run directory", "run_dir", in->run_dir);
     text_row(out, "run by rollsim", "rollsim_version", summary_text(s, "rollsim_version"));
     text_row(out, "report by rollsim", "report_version", ROLLSIM_VERSION);
-    text_row(out, "scenario", "scenario", summary_text(s, "scenario"));
+    char title[RS_RUN_TITLE_MAX];
+    text_row(out, "run", "title", rs_summary_title(s, title, sizeof title));
+    text_row(out, "scenario, as its file names it", "scenario", summary_text(s, "scenario"));
     text_row(out, "scenario file", "scenario_file", summary_text(s, "scenario_file"));
     row_start(out, "--set overrides", "overrides");
     const char *overrides[RS_PLOT_MAX_OVERRIDES];
@@ -564,7 +566,7 @@ static void put_robustness(FILE *out, const rs_report_inputs *in)
 /* ---- the impact table ------------------------------------------------------------------------ */
 
 typedef struct impact_column {
-    const char *base;          /* impacts.csv's name before the unit */
+    const char *base;          /* impacts.csv's column (its unit in the units row) */
     rs_plot_quantity q;
     const char *title;         /* HTML */
     int decimals;

@@ -9,6 +9,7 @@
 
 #include "sim/base/vec3.h"
 #include "tools/atomic_file.h"
+#include "tools/csv_cells.h"
 #include "tools/report.h"
 
 #define DEG (180.0 / M_PI)
@@ -93,15 +94,89 @@ static cJSON *settings_json(const rs_scenario *sc)
     return o;
 }
 
-const char *rs_run_title(char *out, size_t size, const char *scenario_name,
-                         const char *const *overrides, int override_count)
+/* The launch's speed, which --set launch.speed or initial.velocity changes: the dolly's, or
+ * the initial state's horizontal speed. m/s. */
+static double launch_speed(const rs_scenario *sc)
 {
-    size_t used = (size_t)snprintf(out, size, "%s", scenario_name);
+    if (sc->type == RS_LAUNCH_DOLLY) return sc->dolly.speed;
+    return hypot(sc->initial.velocity[0], sc->initial.velocity[1]);
+}
+
+/* Whether an override sets the launch speed. */
+static bool sets_launch_speed(const char *override)
+{
+    static const char *const keys[] = {"launch.speed=", "initial.velocity="};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+        if (strncmp(override, keys[k], strlen(keys[k])) == 0) return true;
+    return false;
+}
+
+/* The first speed in a name, "31 mph", "48km/h": where its number starts and ends, its unit's
+ * SI scale. false when the name has none. */
+static bool find_speed_phrase(const char *name, size_t *start, size_t *end, double *scale)
+{
+    static const char *const units[] = {"mph", "km/h", "kph", "m/s", "ft/s"};
+    for (size_t i = 0; name[i]; i++) {
+        bool starts = (name[i] >= '0' && name[i] <= '9') &&
+                      (i == 0 || name[i - 1] == ' ' || name[i - 1] == '(' || name[i - 1] == ',');
+        if (!starts) continue;
+        size_t j = i;
+        while ((name[j] >= '0' && name[j] <= '9') || name[j] == '.') j++;
+        size_t k = j + (name[j] == ' ');
+        for (size_t u = 0; u < sizeof units / sizeof units[0]; u++) {
+            size_t n = strlen(units[u]);
+            char after = name[k + n];
+            if (strncmp(name + k, units[u], n) == 0 &&
+                !(after >= 'a' && after <= 'z') && !(after >= 'A' && after <= 'Z') &&
+                rs_unit_scale(units[u], RS_DIM_SPEED, scale) == 0) {
+                *start = i;
+                *end = j;
+                return true;
+            }
+        }
+        i = j > i ? j - 1 : i;
+    }
+    return false;
+}
+
+/* The name with its speed phrase saying `speed` (m/s) in the phrase's unit, to 0.01, trailing
+ * zeros left out: "..., 31 mph" -> "..., 33.5 mph". As it is without a phrase. */
+static void name_at_speed(char *out, size_t size, const char *name, double speed)
+{
+    size_t start, end;
+    double scale;
+    if (!isfinite(speed) || !find_speed_phrase(name, &start, &end, &scale)) {
+        snprintf(out, size, "%s", name);
+        return;
+    }
+    char number[32];
+    snprintf(number, sizeof number, "%.2f", speed / scale);
+    char *last = number + strlen(number) - 1;
+    while (*last == '0') *last-- = '\0';
+    if (*last == '.') *last = '\0';
+    snprintf(out, size, "%.*s%s%s", (int)start, name, number, name + end);
+}
+
+/* The title of a run of scenario_name with overrides, its launch speed `speed` (m/s; NAN: not
+ * known). */
+static const char *title_of(char *out, size_t size, const char *scenario_name, double speed,
+                            const char *const *overrides, int override_count)
+{
+    bool speed_set = false;
+    for (int i = 0; i < override_count; i++) speed_set = speed_set || sets_launch_speed(overrides[i]);
+    name_at_speed(out, size, scenario_name, speed_set ? speed : NAN);
+    size_t used = strlen(out);
     for (int i = 0; i < override_count && used < size; i++)
         used += (size_t)snprintf(out + used, size - used, "%s%s", i ? ", " : " (", overrides[i]);
     if (override_count > 0 && used < size) used += (size_t)snprintf(out + used, size - used, ")");
     if (used >= size && size > 4) snprintf(out + size - 4, 4, "...");
     return out;
+}
+
+const char *rs_run_title(char *out, size_t size, const rs_scenario *scenario,
+                         const char *const *overrides, int override_count)
+{
+    return title_of(out, size, scenario->name, launch_speed(scenario), overrides, override_count);
 }
 
 const char *rs_summary_title(const cJSON *summary, char *out, size_t size)
@@ -115,7 +190,11 @@ const char *rs_summary_title(const cJSON *summary, char *out, size_t size)
     if (!cJSON_IsString(name)) return NULL;
     const char *overrides[64];
     int count = rs_summary_overrides(summary, overrides, 64);
-    return rs_run_title(out, size, name->valuestring, overrides, count > 0 ? count : 0);
+    const cJSON *settings = cJSON_GetObjectItemCaseSensitive(summary, "settings");
+    const cJSON *speed = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(settings, "launch"), "speed_mps");
+    return title_of(out, size, name->valuestring, cJSON_IsNumber(speed) ? speed->valuedouble : NAN,
+                    overrides, count > 0 ? count : 0);
 }
 
 cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *const *overrides,
@@ -128,7 +207,7 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
     /* The scenario's own name, as older readers take it; the run's, overrides and all, apart. */
     char title[RS_RUN_TITLE_MAX];
     cJSON_AddStringToObject(j, "scenario", sc->name);
-    cJSON_AddStringToObject(j, "title", rs_run_title(title, sizeof title, sc->name, overrides,
+    cJSON_AddStringToObject(j, "title", rs_run_title(title, sizeof title, sc, overrides,
                                                      override_count));
     cJSON_AddStringToObject(j, "vehicle", sc->vehicle.name);
     /* The scenario file, absolute when it can be resolved, and the run's --set overrides in
@@ -334,9 +413,14 @@ int rs_write_trajectory_csv(const char *path, const rs_run *run, rs_unit_system 
     rs_atomic_file file;
     if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
     FILE *f = file.stream;
-    const char *d = u == RS_UNITS_US ? "ft" : "m", *v = u == RS_UNITS_US ? "mph" : "mps";
-    fprintf(f, "t_s,x_%s,y_%s,z_%s,roll_deg,pitch_deg,yaw_deg,qw,qx,qy,qz,vx_%s,vy_%s,vz_%s,"
-               "roll_rate_degps,pitch_rate_degps,yaw_rate_degps,impact\n", d, d, d, v, v, v);
+    const char *d = distance_unit(u), *v = rs_output_unit(RS_DIM_SPEED, u);
+    const rs_csv_heading columns[] = {
+        {"t", "s"},          {"x", d},           {"y", d},           {"z", d},
+        {"roll", "deg"},     {"pitch", "deg"},   {"yaw", "deg"},     {"qw", "1"},
+        {"qx", "1"},         {"qy", "1"},        {"qz", "1"},        {"vx", v},
+        {"vy", v},           {"vz", v},          {"roll_rate", "deg/s"},
+        {"pitch_rate", "deg/s"}, {"yaw_rate", "deg/s"}, {"impact", "1"}};
+    rs_csv_write_headings(f, columns, sizeof columns / sizeof columns[0]);
     for (int i = 0; i < run->sample_count; i++) {
         const rs_trajectory_sample *s = &run->samples[i];
         fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.9f,%.9f,%.9f,%.9f,%.5f,%.5f,%.5f,%.4f,%.4f,"
@@ -371,15 +455,22 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
     rs_atomic_file file;
     if (rs_atomic_open(&file, path, err, errlen) != 0) return -1;
     FILE *f = file.stream;
-    const char *v = u == RS_UNITS_US ? "mph" : "mps", *l = u == RS_UNITS_US ? "in" : "m";
-    const char *e = u == RS_UNITS_US ? "ftlb" : "J", *m = u == RS_UNITS_US ? "weight_lb" : "mass_kg";
-    const char *p = u == RS_UNITS_US ? "lbfs" : "Ns", *x = u == RS_UNITS_US ? "ft" : "m";
-    fprintf(f, "impact,time_s,part,kind,surface,roll_deg,%s,k_roll_%s,vy_i_%s,vz_i_%s,w_i_degps,"
-               "phi_deg,r_%s,e,mu,mu_available,mu_critical,dt_s,dvy_%s,dvz_%s,dw_degps,"
-               "vzc_i_%s,vzc_f_%s,vyc_i_%s,vyc_f_%s,pz_%s,py_%s,de_%s,de_pct,de_applied_%s,"
-               "cx_%s,cy_%s,cz_%s,net_dvy_%s,net_dvz_%s,net_dw_degps,undisturbed,region,"
-               "bottomed_s,bottomed_part,arrests\n",
-            m, l, v, v, l, v, v, v, v, v, v, p, p, e, e, x, x, x, v, v);
+    const char *v = rs_output_unit(RS_DIM_SPEED, u), *l = rs_output_unit(RS_DIM_LENGTH, u);
+    const char *e = rs_output_unit(RS_DIM_ENERGY, u), *m = rs_output_unit(RS_DIM_MASS, u);
+    const char *p = u == RS_UNITS_US ? "lbf s" : "N s", *x = distance_unit(u);
+    const rs_csv_heading columns[] = {
+        {"impact", "1"},      {"time", "s"},        {"part", ""},         {"kind", ""},
+        {"surface", ""},      {"roll", "deg"},      {"mass", m},          {"k_roll", l},
+        {"vy_i", v},          {"vz_i", v},          {"w_i", "deg/s"},     {"phi", "deg"},
+        {"r", l},             {"e", "1"},           {"mu", "1"},          {"mu_available", "1"},
+        {"mu_critical", "1"}, {"dt", "s"},          {"dvy", v},           {"dvz", v},
+        {"dw", "deg/s"},      {"vzc_i", v},         {"vzc_f", v},         {"vyc_i", v},
+        {"vyc_f", v},         {"pz", p},            {"py", p},            {"de", e},
+        {"de_share", "%"},    {"de_applied", e},    {"cx", x},            {"cy", x},
+        {"cz", x},            {"net_dvy", v},       {"net_dvz", v},       {"net_dw", "deg/s"},
+        {"undisturbed", "1"}, {"region", ""},       {"bottomed", "s"},    {"bottomed_part", ""},
+        {"arrests", "1"}};
+    rs_csv_write_headings(f, columns, sizeof columns / sizeof columns[0]);
     for (int i = 0; i < run->impact_count; i++) {
         const rs_impact_record *r = &run->impacts[i];
         const rs_impact_def *d = &r->model;
