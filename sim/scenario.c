@@ -25,7 +25,10 @@ rs_sim_settings rs_default_sim_settings(void)
     s.point_rule = RS_POINT_PRESSURE;
     s.impulse = RS_IMPULSE_SPREAD;
     s.impact_speed_ratio = 1.0;
-    s.impact_roll_span = 0.0;
+    /* A contact region stays in contact only while the body rolls through a limited angle: the
+     * paper's impacts rolled 19-32 deg each (docs/sequence.md); 40 deg leaves all of them their
+     * measured duration and stops an impact at 500 deg/s spanning 100 deg of roll. */
+    s.impact_roll_span = 40.0 * M_PI / 180.0;
     s.rebound_speed = INFINITY;
     s.sustained_contact_speed = 0.3;
     s.contact_margin = 0.005;

@@ -976,11 +976,12 @@ static void test_batch_commands_print_units(void **state)
 {
     (void)state;
     char line[512];
-    /* calibrate: the paper's 0.45 g in g, its roll rates in deg/s, a parameter on its bound. */
+    /* calibrate: the paper's 0.45 g in g, its roll rates in deg/s, a parameter on its bound
+     * (the launch speed held to 20-22 mph against impact 1's 29.5 +- 0.7 mph, Table 1: the fit
+     * ends on the upper bound whatever the contact physics). */
     cli_run run = run_cli((const char *const[]){
         "calibrate", DEFAULT_SCENARIO, "--targets", ROLLSIM_CONFIGS "/targets/j2114-ford-suv-paper.yaml",
-        "--free", "vehicle.contact.roof.friction=0.1:0.3", "--free",
-        "vehicle.contact.wheel.friction=0.3:0.6", "--units", "us", "--quiet", NULL});
+        "--free", "launch.speed=20mph:22mph", "--units", "us", "--quiet", NULL});
     assert_succeeded(&run);
     line_with(run.out, "average_deceleration ", line, sizeof line);
     assert_contains(line, " g ");
@@ -990,8 +991,8 @@ static void test_batch_commands_print_units(void **state)
     assert_contains(line, " -62 ");
     line_with(run.out, "impact 1 vy ", line, sizeof line);
     assert_contains(line, " mph ");
-    assert_contains(run.out, "warning: vehicle.contact.roof.friction ends within 1 % of its "
-                             "range's bound 0.1");
+    assert_contains(run.out, "warning: launch.speed ends within 1 % of its range's bound "
+                             "22 mph");
     free_run(&run);
 
     /* montecarlo: the quantile rows name their units. */
