@@ -511,6 +511,13 @@ bool seq_bottom_out(run_context *c, rs_body_state *s)
             if (p->impact != impact) continue;
             p->end = fmax(p->start, fmin(p->end, s->time));
         }
+        /* The ground's contact takes the rest: the region's parts are in contact from here, not
+         * new touchdowns (each would be another impact, bottoming a step later: before
+         * 2026-12-17 a bottomed wheel made a chain of them, 10 ms apart). */
+        for (int k = 0; k < c->sc->vehicle.part_count; k++)
+            if ((rec->contact_parts & (1u << k)) && clearance[k] <= 0.0)
+                c->touching[k] |= 1u << rec->piece;
+        seq_set_mode(c, MODE_CONTACT);
         rec->undisturbed = false;
         ended = true;
     }

@@ -582,6 +582,13 @@ static void test_bottoming_out_bounds_the_crush(void **state)
         assert_true(r->bottomed_part >= 0 && (r->contact_parts & (1u << r->bottomed_part)));
         assert_true(r->bottomed > 0.0 && r->bottomed <= r->model.contact.duration + 1e-9);
         assert_false(r->undisturbed);
+        /* The ground's contact takes the rest: the region's parts do not touch down again as a
+         * new impact a step later (they did before 2026-12-17: chains 10 ms apart). */
+        for (int j = i + 1; j < a.impact_count; j++) {
+            const rs_impact_record *next = &a.impacts[j];
+            if (next->time > r->time + r->bottomed + 1.5 * with->settings.contact_step) break;
+            assert_false(r->contact_parts & (1u << next->part));
+        }
     }
     for (int i = 0; i < b.impact_count; i++) assert_true(b.impacts[i].bottomed == 0.0);
     /* a panel at 3 cm or a wheel at 15 cm, plus what a 10 ms contact step can add before the
