@@ -288,6 +288,29 @@ int rs_scenario_build(const rs_scenario_source *source, const char *const *assig
     return status;
 }
 
+int rs_scenario_path_dimension(const rs_scenario_source *source, const char *path,
+                               rs_dimension *dim)
+{
+    if (source == NULL || source->config == NULL || path == NULL) return -1;
+    /* A build with path at 0 (a bare zero is a value of every dimension), which reads path in
+     * its dimension whatever the file has there, even when 0 is out of its range. */
+    char assignment[512];
+    if (snprintf(assignment, sizeof assignment, "%s=0", path) >= (int)sizeof assignment)
+        return -1;
+    rs_config *config = rs_config_clone(source->config);
+    rs_scenario *scenario = malloc(sizeof *scenario);
+    char err[512];
+    int status = -1;
+    if (config != NULL && scenario != NULL &&
+        rs_config_set(config, assignment, err, sizeof err) == 0) {
+        rs_scenario_read(config, scenario, err, sizeof err);
+        status = rs_config_path_dimension(config, path, dim) == 0 ? 0 : -1;
+    }
+    free(scenario);
+    rs_config_free(config);
+    return status;
+}
+
 int rs_scenario_load(const char *path, const char *const *assignments, int assignment_count,
                      rs_scenario *scenario, char *err, size_t errlen)
 {

@@ -128,6 +128,13 @@ const char *rs_scenario_source_path(const rs_scenario_source *source);
  * the getters, which mark keys used. NULL for NULL. */
 const rs_config *rs_scenario_source_config(const rs_scenario_source *source);
 
+/* The dimension the scenario reads `path` in as a number (sim/base/config.h,
+ * rs_config_path_dimension): a build with path set to 0 tells. 0, or -1 when the scenario reads
+ * no number there (a path it does not read, a map, text). For batches, to refuse a --vary whose
+ * units no run could take before any run; thread-safe, as rs_scenario_build. */
+int rs_scenario_path_dimension(const rs_scenario_source *source, const char *path,
+                               rs_dimension *dim);
+
 /* Builds the scenario with more assignments on top ("launch.speed=13.5"): the source's config
  * cloned, the assignments set on the clone, the clone read. Thread-safe: the source is only read.
  * 0, or -1 with err as rs_scenario_load gives (the same file, base and extra assignments give the

@@ -693,15 +693,16 @@ static void test_sweep_without_vary_is_refused(void **state)
 /* A misspelt key fails every run alike, so it is refused before any runs, by name, with the
  * nearest valid paths, exit status 2 and no CSV: for sweep's --vary, montecarlo's --vary and
  * calibrate's --free. (A value that only some runs refuse is a failed row: see below.) */
-/* A grid of bare numbers for a dimensional key: every run fails, saying which unit it lacks; a
- * bare zero beside a unit is fine. */
+/* A grid of bare numbers for a dimensional key would fail every run alike: a usage error before
+ * any run, saying which unit it lacks (tests/test_reliability.c has the other batches); a bare
+ * zero beside a unit is fine. */
 static void test_sweep_values_need_units(void **state)
 {
     (void)state;
     cli_run run = run_cli((const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary",
                                                 "launch.speed=30,32", "--quiet", NULL});
-    assert_int_equal(run.status, RS_EXIT_FAILURE);
-    assert_contains(run.err, "'30' has no unit, expected a speed");
+    assert_int_equal(run.status, RS_EXIT_USAGE);
+    assert_contains(run.err, "--vary launch.speed=30,32: '30' has no unit, expected a speed");
     free_run(&run);
     run = run_cli((const char *const[]){"sweep", DEFAULT_SCENARIO, "--vary",
                                         "launch.platform_angle=0,23deg", "--quiet", NULL});

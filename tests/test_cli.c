@@ -1083,13 +1083,14 @@ static void test_run_stopped_by_a_limit_is_not_at_rest(void **state)
 static void test_batches_that_all_fail_and_bench_times(void **state)
 {
     (void)state;
+    /* speeds past RS_MAX_SPEED (100 m/s): each run's to refuse (kg would be refused up front) */
     cli_run run = run_cli((const char *const[]){"sweep", RUN_SCENARIO, "--vary",
-                                                "launch.speed=30kg:32kg:3", "--quiet", NULL});
+                                                "launch.speed=300mph:400mph:3", "--quiet", NULL});
     assert_int_equal(run.status, RS_EXIT_FAILURE);
     assert_contains(run.err, "every one of the 3 runs failed");
     free_run(&run);
     run = run_cli((const char *const[]){"montecarlo", RUN_SCENARIO, "--samples", "3", "--vary",
-                                        "launch.speed=normal(31kg,1kg)", "--quiet", NULL});
+                                        "launch.speed=normal(400mph,1mph)", "--quiet", NULL});
     assert_int_equal(run.status, RS_EXIT_FAILURE);
     assert_contains(run.err, "every one of the 3 samples failed");
     free_run(&run);

@@ -155,6 +155,155 @@ static void test_batches_beyond_their_memory_are_refused_before_running(void **s
     free_run(&sweep);
 }
 
+/* ---- a --vary no run could take: refused once, before any run ------------------------------ */
+
+/* The child (its arguments, then --out DIR/NAME when name is not NULL) exits 2 with an error
+ * naming `argument` and containing `expected`, and writes neither NAME nor NAME.partial. */
+static void assert_usage_error_before_any_run(temp_dir *dir, const char *const *args,
+                                              const char *name, const char *argument,
+                                              const char *expected)
+{
+    const char *argv[CLI_RUN_MAX_ARGS];
+    int argc = 0;
+    for (const char *const *a = args; *a && argc < CLI_RUN_MAX_ARGS - 3; a++) argv[argc++] = *a;
+    char out[160], partial[180];
+    snprintf(out, sizeof out, "%s/%s", dir->path, name ? name : "none");
+    snprintf(partial, sizeof partial, "%s.partial", out);
+    if (name) {
+        argv[argc++] = "--out";
+        argv[argc++] = out;
+    }
+    argv[argc] = NULL;
+    child_result r = run_child(dir, argv);
+    if (r.signal != 0) fail_msg("ended by signal %d; stderr: %s", r.signal, r.err ? r.err : "");
+    assert_int_equal(r.exit_code, 2);
+    assert_contains(r.err, argument);
+    assert_contains(r.err, expected);
+    assert_null(strstr(r.err, "failed"));   /* no run was tried */
+    free(r.err);
+    assert_int_equal(access(out, F_OK), -1);
+    assert_int_equal(access(partial, F_OK), -1);
+}
+
+#define SPEED_UNITS "expected a speed (m/s, km/h, kph, mph, ft/s)"
+
+static void test_a_distribution_without_units_is_a_usage_error(void **state)
+{
+    assert_usage_error_before_any_run(
+        *state, (const char *const[]){"montecarlo", DEFAULT_SCENARIO, "--samples", "3", "--quiet",
+                                      "--vary", "launch.speed=normal(30,1)", NULL},
+        "mc.csv", "--vary launch.speed=normal(30,1)", "has no unit, " SPEED_UNITS);
+}
+
+static void test_a_distribution_of_another_dimension_is_a_usage_error(void **state)
+{
+    assert_usage_error_before_any_run(
+        *state, (const char *const[]){"montecarlo", DEFAULT_SCENARIO, "--samples", "3", "--quiet",
+                                      "--vary", "launch.speed=normal(31kg,1kg)", NULL},
+        "mc.csv", "--vary launch.speed=normal(31kg,1kg)", "is a mass, " SPEED_UNITS);
+    /* a unit on a dimensionless key the vehicle file does not even write */
+    assert_usage_error_before_any_run(
+        *state, (const char *const[]){"montecarlo", DEFAULT_SCENARIO, "--samples", "3", "--quiet",
+                                      "--vary", "vehicle.contact.roof.friction=uniform(0.1m,0.2m)",
+                                      NULL},
+        "mc.csv", "--vary vehicle.contact.roof.friction=", "expected bare numbers");
+}
+
+static void test_a_sweep_of_bare_values_is_a_usage_error(void **state)
+{
+    assert_usage_error_before_any_run(
+        *state, (const char *const[]){"sweep", DEFAULT_SCENARIO, "--quiet", "--vary",
+                                      "launch.speed=28:34:7", NULL},
+        "sweep.csv", "--vary launch.speed=28:34:7", "'28' has no unit, " SPEED_UNITS);
+    /* a bare zero first (a value of any unit) does not hide the bare values after it */
+    assert_usage_error_before_any_run(
+        *state, (const char *const[]){"sweep", DEFAULT_SCENARIO, "--quiet", "--vary",
+                                      "launch.speed=0:34:3", NULL},
+        "sweep.csv", "--vary launch.speed=0:34:3", "'17' has no unit, " SPEED_UNITS);
+    assert_usage_error_before_any_run(
+        *state, (const char *const[]){"sweep", DEFAULT_SCENARIO, "--quiet", "--vary",
+                                      "launch.speed=30mph:32mph:3", "--vary",
+                                      "vehicle.template.track=1.5,1.6", NULL},
+        "sweep.csv", "--vary vehicle.template.track=1.5,1.6",
+        "'1.5' has no unit, expected a length (m, cm, mm, km, in, ft)");
+}
+
+static void test_a_sweep_of_another_dimension_is_a_usage_error(void **state)
+{
+    assert_usage_error_before_any_run(
+        *state, (const char *const[]){"sweep", DEFAULT_SCENARIO, "--quiet", "--vary",
+                                      "launch.speed=30kg,31kg", NULL},
+        "sweep.csv", "--vary launch.speed=30kg,31kg", "'30kg' is a mass, " SPEED_UNITS);
+}
+
+static void test_a_calibration_range_without_units_is_a_usage_error(void **state)
+{
+    const char *targets = ROLLSIM_CONFIGS "/targets/j2114-ford-suv-paper.yaml";
+    assert_usage_error_before_any_run(
+        *state, (const char *const[]){"calibrate", DEFAULT_SCENARIO, "--targets", targets,
+                                      "--free", "launch.speed=28:34", NULL},
+        NULL, "--free launch.speed=28:34", "'28' has no unit, " SPEED_UNITS);
+    assert_usage_error_before_any_run(
+        *state, (const char *const[]){"calibrate", DEFAULT_SCENARIO, "--targets", targets,
+                                      "--free", "launch.speed=28kg:34kg", NULL},
+        NULL, "--free launch.speed=28kg:34kg", "'28kg' is a mass, " SPEED_UNITS);
+}
+
+/* run --robustness: a wrong uncertainty: block is refused before the run itself, so its --out
+ * directory is not even made. */
+static void test_a_robustness_range_of_another_dimension_is_refused_before_the_run(void **state)
+{
+    temp_dir *dir = *state;
+    static const char *const spreads[][2] = {
+        {"launch.speed: 0.5", "+-'0.5' has no unit, " SPEED_UNITS},
+        {"vehicle.weight: 50 kg", "'50 kg' is a mass, expected a force (N, kN, lbf, lb)"},
+    };
+    for (size_t i = 0; i < sizeof spreads / sizeof spreads[0]; i++) {
+        char text[512], name[32], out[128];
+        snprintf(text, sizeof text, "name: spread\ntype: dolly\nvehicle: %s\nlaunch: {speed: 31 "
+                 "mph, platform_angle: 23 deg, flange_height: 9 in, deceleration: 20 g}\n"
+                 "uncertainty:\n  %s\n", FORD_SUV, spreads[i][0]);
+        snprintf(name, sizeof name, "spread%zu.yaml", i);
+        snprintf(out, sizeof out, "%s/run%zu", dir->path, i);
+        const char *scenario = write_temp_file(dir, name, text);
+        child_result r = run_child(dir, (const char *const[]){"run", scenario, "--robustness",
+                                                               "3", "--out", out, NULL});
+        assert_int_equal(r.signal, 0);
+        assert_int_equal(r.exit_code, 2);
+        assert_contains(r.err, "uncertainty");
+        assert_contains(r.err, spreads[i][1]);
+        free(r.err);
+        assert_int_equal(access(out, F_OK), -1);
+    }
+}
+
+/* What the checks above rest on: the dimension the scenario reads a path in. */
+static void test_the_scenario_says_the_dimension_of_a_path(void **state)
+{
+    (void)state;
+    rs_scenario_source *source;
+    char err[512];
+    assert_int_equal(rs_scenario_source_load(DEFAULT_SCENARIO, NULL, 0, &source, err, sizeof err),
+                     0);
+    rs_dimension dim = RS_DIM_COUNT;
+    assert_int_equal(rs_scenario_path_dimension(source, "launch.speed", &dim), 0);
+    assert_int_equal(dim, RS_DIM_SPEED);
+    assert_int_equal(rs_scenario_path_dimension(source, "vehicle.weight", &dim), 0);
+    assert_int_equal(dim, RS_DIM_FORCE);
+    /* absent from the files, read all the same (a kind's contact, a default setting) */
+    assert_int_equal(rs_scenario_path_dimension(source, "vehicle.contact.roof.duration", &dim), 0);
+    assert_int_equal(dim, RS_DIM_TIME);
+    assert_int_equal(rs_scenario_path_dimension(source, "vehicle.contact.roof.friction", &dim), 0);
+    assert_int_equal(dim, RS_DIM_NONE);
+    assert_int_equal(rs_scenario_path_dimension(source, "settings.max_steps", &dim), 0);
+    assert_int_equal(dim, RS_DIM_NONE);
+    /* text, a misspelt path, a path a dolly does not read */
+    assert_int_equal(rs_scenario_path_dimension(source, "ground.surface", &dim), -1);
+    assert_int_equal(rs_scenario_path_dimension(source, "launch.sped", &dim), -1);
+    assert_int_equal(rs_scenario_path_dimension(source, "initial.roll", &dim), -1);
+    rs_scenario_source_free(source);
+}
+
 /* ---- impossible vehicles, grounds and settings ---------------------------------------------- */
 
 /* rs_scenario_load of the default scenario with one --set fails naming `needle`. */
@@ -513,6 +662,21 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_sweep_values_outside_the_domain_fail_as_runs,
                                         make_temp_dir, remove_temp_dir),
         cmocka_unit_test(test_batches_beyond_their_memory_are_refused_before_running),
+        cmocka_unit_test_setup_teardown(test_a_distribution_without_units_is_a_usage_error,
+                                        make_temp_dir, remove_temp_dir),
+        cmocka_unit_test_setup_teardown(
+            test_a_distribution_of_another_dimension_is_a_usage_error, make_temp_dir,
+            remove_temp_dir),
+        cmocka_unit_test_setup_teardown(test_a_sweep_of_bare_values_is_a_usage_error,
+                                        make_temp_dir, remove_temp_dir),
+        cmocka_unit_test_setup_teardown(test_a_sweep_of_another_dimension_is_a_usage_error,
+                                        make_temp_dir, remove_temp_dir),
+        cmocka_unit_test_setup_teardown(test_a_calibration_range_without_units_is_a_usage_error,
+                                        make_temp_dir, remove_temp_dir),
+        cmocka_unit_test_setup_teardown(
+            test_a_robustness_range_of_another_dimension_is_refused_before_the_run,
+            make_temp_dir, remove_temp_dir),
+        cmocka_unit_test(test_the_scenario_says_the_dimension_of_a_path),
         cmocka_unit_test(test_impossible_vehicles_are_refused),
         cmocka_unit_test_setup_teardown(test_inertia_against_the_triangle_inequality_is_refused,
                                         make_temp_dir, remove_temp_dir),

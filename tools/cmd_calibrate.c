@@ -125,6 +125,7 @@ typedef struct test_case {
 
 typedef struct calibration {
     rs_vary free[MAX_FREE];     /* count 2: [lo, hi] in the unit typed */
+    const char *free_text[MAX_FREE];   /* each --free as typed, for messages */
     int free_count;
     /* The calibration tests first (tests[0 .. calibration_count - 1]), then the held-out ones,
      * each group in the library's order: the order their chi^2 are summed and printed in. */
@@ -466,7 +467,7 @@ static int read_free(const rs_option_set *set, calibration *cal, FILE *err)
             fprintf(err, "rollsim calibrate: --free %s: expected KEY=LO:HI with LO <= HI\n", text);
             return -1;
         }
-        cal->free_count++;
+        cal->free_text[cal->free_count++] = text;
         /* LO = HI holds the path there: the objective at given parameters */
         if (cal->free[i].values[0] > cal->free[i].values[1]) {
             fprintf(err, "rollsim calibrate: --free %s: LO must not be above HI\n", text);
@@ -950,18 +951,26 @@ static double calibrate(calibration *cal, int starts, int refine_count, bool qui
 
 /* ---- loading the tests -------------------------------------------------------------------- */
 
-/* A --free path the scenario lacks fails every point alike: say so before any run. label: ""
- * for the single form, "test NAME: " for a library's. */
+/* A --free path the scenario lacks, or a range without its unit, fails every point alike: say
+ * so before any run. label: "" for the single form, "test NAME: " for a library's. */
 static int check_free_paths(calibration *cal, const test_case *test, const char *label, FILE *err)
 {
     stage_box probe = {.cal = cal, .boxes = 1, .width = 1.0};
     rs_batch_def check = {.source = test->source, .job = global_job, .job_data = &probe,
                           .count = 1, .threads = 1};
     char message[RS_BATCH_ERROR_MAX];
-    if (rs_batch_check_paths(&check, message, sizeof message) == 0) return 0;
-    fprintf(err, "rollsim calibrate: %s--free %s\n", label,
-            strncmp(message, "--set ", 6) == 0 ? message + 6 : message);
-    return -1;
+    if (rs_batch_check_paths(&check, message, sizeof message) != 0) {
+        fprintf(err, "rollsim calibrate: %s--free %s\n", label,
+                strncmp(message, "--set ", 6) == 0 ? message + 6 : message);
+        return -1;
+    }
+    for (int k = 0; k < cal->free_count; k++)   /* and so does a range without its unit */
+        if (rs_vary_check_units(&cal->free[k], test->source, message, sizeof message) != 0) {
+            fprintf(err, "rollsim calibrate: %s--free %s: %s\n", label, cal->free_text[k],
+                    message);
+            return -1;
+        }
+    return 0;
 }
 
 /* The single form: SCENARIO --targets FILE. An exit status. */

@@ -137,6 +137,27 @@ static int read_inputs(const rs_option_set *set, mc_inputs *in, FILE *err)
     return 0;
 }
 
+/* Each distribution in the dimension the scenario reads its key in: bare numbers for a speed,
+ * or kg for one, would fail every sample alike, so they are a usage error before any run. The
+ * samples stay those of the distribution as read (its unit handed on as typed). */
+static int check_dimensions(const rs_option_set *set, const mc_inputs *in,
+                            const rs_scenario_source *source, FILE *err)
+{
+    for (int k = 0; k < in->count; k++) {
+        const char *text = rs_option(set, "vary")->items[k];
+        rs_dimension dim;
+        rs_distribution as_read;
+        char message[300];
+        if (rs_scenario_path_dimension(source, in->key[k], &dim) == 0 &&
+            rs_parse_distribution_as(strchr(text, '=') + 1, dim, &as_read, message,
+                                     sizeof message) != 0) {
+            fprintf(err, "rollsim montecarlo: --vary %s: %s\n", text, message);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* The CSV: the sample, its inputs in the units typed, then the outcome columns. */
 static void write_header(FILE *out, const void *data)
 {
@@ -358,6 +379,8 @@ int rs_cmd_montecarlo(int argc, char **argv, FILE *out, FILE *err)
             status = RS_EXIT_USAGE;
         }
     }
+    if (status == RS_EXIT_OK && check_dimensions(&set, in, source, err) != 0)
+        status = RS_EXIT_USAGE;
     if (status == RS_EXIT_OK && !(results = calloc((size_t)samples, sizeof *results))) {
         fprintf(err, "rollsim montecarlo: out of memory for %ld samples\n", samples);
         status = RS_EXIT_FAILURE;

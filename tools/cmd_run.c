@@ -139,31 +139,55 @@ int rs_load_scenario_source(const rs_option_set *set, rs_scenario_source **sourc
     return 0;
 }
 
-/* The neighbours of the run (tools/robustness.h), their summary into *summary, and with a
- * directory their files. An exit status. */
-static int run_neighbours(const rs_option_set *set, const rs_scenario *scenario,
+/* The neighbourhood of the run (tools/robustness.h), made before the run so that a wrong
+ * uncertainty: block (a half-range without its unit, of another dimension, a path the scenario
+ * lacks) is an error before anything runs or is written. An exit status; on success *source and
+ * *hood are the caller's to free. */
+static int make_neighbours(const rs_option_set *set, const rs_scenario *scenario, long count,
+                           int threads, rs_scenario_source **source, rs_neighbourhood **hood,
+                           FILE *err)
+{
+    *hood = NULL;
+    if (rs_load_scenario_source(set, source, err) != 0) return RS_EXIT_FAILURE;
+    char message[4400];
+    int status = RS_EXIT_OK;
+    if (!(*hood = malloc(sizeof **hood))) {
+        fprintf(err, "rollsim run: --robustness: out of memory\n");
+        status = RS_EXIT_FAILURE;
+    } else if (rs_neighbourhood_make(*source, scenario, *hood, message, sizeof message) != 0) {
+        fprintf(err, "rollsim run: --robustness: %s\n", message);
+        status = RS_EXIT_USAGE;
+    }
+    rs_batch_def def = {.source = *source, .job = rs_neighbour_job, .job_data = *hood,
+                        .count = count, .threads = threads};
+    if (status == RS_EXIT_OK && rs_batch_check_paths(&def, message, sizeof message) != 0) {
+        fprintf(err, "rollsim run: --robustness: %s\n", message);
+        status = RS_EXIT_USAGE;
+    }
+    if (status != RS_EXIT_OK) {
+        free(*hood);
+        *hood = NULL;
+        rs_scenario_source_free(*source);
+        *source = NULL;
+    }
+    return status;
+}
+
+/* The neighbours of the run, their summary into *summary, and with a directory their files.
+ * An exit status. */
+static int run_neighbours(const rs_scenario_source *source, const rs_neighbourhood *hood,
                           const rs_run *run, long count, int threads, rs_run_dir *dir,
                           rs_robustness_summary *summary, FILE *err)
 {
-    rs_scenario_source *source;
-    if (rs_load_scenario_source(set, &source, err) != 0) return RS_EXIT_FAILURE;
-    rs_neighbourhood *hood = malloc(sizeof *hood);
     rs_batch_result *results = calloc((size_t)count, sizeof *results);
     char message[4400];
     int status = RS_EXIT_OK;
-    if (!hood || !results) {
+    if (!results) {
         fprintf(err, "rollsim run: --robustness: out of memory for %ld neighbours\n", count);
-        status = RS_EXIT_FAILURE;
-    } else if (rs_neighbourhood_make(source, scenario, hood, message, sizeof message) != 0) {
-        fprintf(err, "rollsim run: --robustness: %s\n", message);
         status = RS_EXIT_FAILURE;
     }
     rs_batch_def def = {.source = source, .job = rs_neighbour_job, .job_data = hood,
                         .count = count, .threads = threads};
-    if (status == RS_EXIT_OK && rs_batch_check_paths(&def, message, sizeof message) != 0) {
-        fprintf(err, "rollsim run: --robustness: %s\n", message);
-        status = RS_EXIT_FAILURE;
-    }
     if (status == RS_EXIT_OK) {
         rs_batch_run(&def, results);
         if (rs_robustness_summarise(hood, run, results, count, summary) != 0) {
@@ -193,8 +217,6 @@ static int run_neighbours(const rs_option_set *set, const rs_scenario *scenario,
         }
     }
     free(results);
-    free(hood);
-    rs_scenario_source_free(source);
     return status;
 }
 
@@ -229,9 +251,20 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
     }
     rs_scenario *scenario;
     if (rs_load_scenario_option(&set, &scenario, err) != 0) return RS_EXIT_FAILURE;
+    rs_scenario_source *source = NULL;
+    rs_neighbourhood *hood = NULL;
+    int made = neighbours ? make_neighbours(&set, scenario, neighbours, (int)threads, &source,
+                                            &hood, err)
+                          : RS_EXIT_OK;
+    if (made != RS_EXIT_OK) {
+        free(scenario);
+        return made;
+    }
     const char *dir = rs_option_is_set(&set, "out") ? rs_option(&set, "out")->text : NULL;
     rs_run_dir out_dir;   /* locked from here until its files are written */
     if (dir && rs_run_dir_open(&out_dir, dir, "run", err) != 0) {
+        free(hood);
+        rs_scenario_source_free(source);
         free(scenario);
         return RS_EXIT_FAILURE;
     }
@@ -257,7 +290,7 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
         else if (dir && write_outputs(&out_dir, scenario, &run, units, summary, err) != 0)
             status = RS_EXIT_FAILURE;
         else if (robustness &&
-                 run_neighbours(&set, scenario, &run, neighbours, (int)threads,
+                 run_neighbours(source, hood, &run, neighbours, (int)threads,
                                 dir ? &out_dir : NULL, robustness, err) != RS_EXIT_OK)
             status = RS_EXIT_FAILURE;
         else if (rs_option_is_set(&set, "plot") &&
@@ -283,6 +316,8 @@ int rs_cmd_run(int argc, char **argv, FILE *out, FILE *err)
         cJSON_Delete(summary);
     }
     free(robustness);
+    free(hood);
+    rs_scenario_source_free(source);
     if (dir && rs_run_dir_close(&out_dir, status == RS_EXIT_OK, "run", err) != 0)
         status = RS_EXIT_FAILURE;
     rs_run_free(&run);

@@ -346,6 +346,14 @@ static int sweep(rs_option_set *options, FILE *out, FILE *err)
             status = RS_EXIT_USAGE;
         }
     }
+    for (int v = 0; status == RS_EXIT_OK && v < grid.count; v++) {   /* and so do bare values */
+        char message[300];
+        if (rs_vary_check_units(&grid.vary[v], source, message, sizeof message) != 0) {
+            fprintf(err, "rollsim sweep: --vary %s: %s\n", rs_option(&set, "vary")->items[v],
+                    message);
+            status = RS_EXIT_USAGE;
+        }
+    }
     if (status == RS_EXIT_OK && !(results = calloc((size_t)grid.runs, sizeof *results))) {
         fprintf(err, "rollsim sweep: out of memory for %ld runs\n", grid.runs);
         status = RS_EXIT_FAILURE;

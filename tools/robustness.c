@@ -320,6 +320,28 @@ static unsigned long scenario_seed(const rs_scenario *sc)
     return (unsigned long)hash;
 }
 
+/* Each half-range, and the value each neighbour is handed, in the dimension the scenario
+ * reads the key in (where it reads a number): "vehicle.weight: 50 kg" is a mass for a force,
+ * refused here rather than read by the guess of units above. */
+static int check_dimensions(const rs_scenario_source *source, const rs_scenario *sc,
+                            const rs_neighbourhood *hood, char *err, size_t errlen)
+{
+    for (int k = 0; k < hood->count; k++) {
+        const rs_neighbour_input *in = &hood->input[k];
+        rs_dimension dim;
+        if (rs_scenario_path_dimension(source, in->key, &dim) != 0) continue;
+        char value[64], why[300];
+        double si;
+        snprintf(value, sizeof value, "%.12g%s", in->nominal, in->unit);
+        bool share = strchr(in->spread, '%') != NULL;
+        if ((!share && rs_parse_quantity(in->spread, dim, &si, why, sizeof why) != 0) ||
+            rs_parse_quantity(value, dim, &si, why, sizeof why) != 0)
+            return rs_error(err, errlen, "%s: uncertainty: %s: +-%s: %s", sc->source, in->key,
+                            in->spread, why);
+    }
+    return 0;
+}
+
 int rs_neighbourhood_make(const rs_scenario_source *source, const rs_scenario *sc,
                           rs_neighbourhood *hood, char *err, size_t errlen)
 {
@@ -328,8 +350,9 @@ int rs_neighbourhood_make(const rs_scenario_source *source, const rs_scenario *s
     const rs_config *config = rs_scenario_source_config(source);
     const rs_config_node *block = config_lookup(config, "uncertainty");
     hood->from_scenario = block != NULL;
-    return block ? scenario_neighbourhood(hood, config, sc, block, err, errlen)
-                 : default_neighbourhood(hood, config, sc, err, errlen);
+    int status = block ? scenario_neighbourhood(hood, config, sc, block, err, errlen)
+                       : default_neighbourhood(hood, config, sc, err, errlen);
+    return status == 0 ? check_dimensions(source, sc, hood, err, errlen) : status;
 }
 
 /* ---- the neighbours ---------------------------------------------------------------------- */

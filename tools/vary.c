@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "sim/base/error.h"
+#include "sim/base/units.h"
 
 /* "25.5mph" or " 0.3 " into a number and the unit text after it (trimmed). */
 static int split_value(const char *text, const char *end, double *number, char *unit,
@@ -120,6 +121,20 @@ void rs_vary_free(rs_vary *v)
     free(v->values);
     v->values = NULL;
     v->count = 0;
+}
+
+int rs_vary_check_units(const rs_vary *v, const rs_scenario_source *source, char *err,
+                        size_t errlen)
+{
+    rs_dimension dim;
+    if (rs_scenario_path_dimension(source, v->key, &dim) != 0) return 0;
+    for (int i = 0; i < v->count; i++) {
+        char text[RS_VARY_UNIT_MAX + 32];
+        double si;
+        snprintf(text, sizeof text, "%.12g%s", v->values[i], v->unit);
+        if (rs_parse_quantity(text, dim, &si, err, errlen) != 0) return -1;
+    }
+    return 0;
 }
 
 void rs_vary_assignment(const rs_vary *v, int i, char *out, size_t size)

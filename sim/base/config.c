@@ -55,7 +55,8 @@ struct rs_config {
     char **files; /* interned file names */
     int nfiles, capfiles;
     char **valid; /* asked-for paths, in the order first asked */
-    int nvalid, capvalid;
+    signed char *dims; /* dims[i]: the dimension valid[i] was read in as a number, or -1 */
+    int nvalid, capvalid, capdims;
     int *slots; /* open-addressing hash of valid: index + 1, 0 empty */
     int nslots;
 };
@@ -307,30 +308,42 @@ static int valid_rehash(rs_config *cfg, int nslots)
     return 0;
 }
 
-/* Records path (owned by the caller) as asked for. */
-static void valid_add(rs_config *cfg, const char *path)
+/* The index of path in valid, or -1. */
+static int valid_find(const rs_config *cfg, const char *path)
 {
-    if (cfg->nslots > 0) {
-        size_t s = (size_t)(hash_str(path) % (uint64_t)cfg->nslots);
-        while (cfg->slots[s] != 0) {
-            if (strcmp(cfg->valid[cfg->slots[s] - 1], path) == 0)
-                return;
-            s = (s + 1) % (size_t)cfg->nslots;
-        }
+    if (cfg->nslots == 0)
+        return -1;
+    size_t s = (size_t)(hash_str(path) % (uint64_t)cfg->nslots);
+    while (cfg->slots[s] != 0) {
+        if (strcmp(cfg->valid[cfg->slots[s] - 1], path) == 0)
+            return cfg->slots[s] - 1;
+        s = (s + 1) % (size_t)cfg->nslots;
     }
+    return -1;
+}
+
+/* Records path (owned by the caller) as asked for; its index in valid, or -1 out of memory. */
+static int valid_add(rs_config *cfg, const char *path)
+{
+    int found = valid_find(cfg, path);
+    if (found >= 0)
+        return found;
     if ((cfg->nvalid + 1) * 2 > cfg->nslots &&
         valid_rehash(cfg, cfg->nslots > 0 ? cfg->nslots * 2 : 64) != 0)
-        return;
-    if (grow((void **)&cfg->valid, &cfg->capvalid, cfg->nvalid + 1, sizeof(char *)) != 0)
-        return;
+        return -1;
+    if (grow((void **)&cfg->valid, &cfg->capvalid, cfg->nvalid + 1, sizeof(char *)) != 0 ||
+        grow((void **)&cfg->dims, &cfg->capdims, cfg->nvalid + 1, sizeof(signed char)) != 0)
+        return -1;
     char *copy = dup_s(path);
     if (copy == NULL)
-        return;
+        return -1;
     cfg->valid[cfg->nvalid] = copy;
+    cfg->dims[cfg->nvalid] = -1;
     size_t s = (size_t)(hash_str(path) % (uint64_t)cfg->nslots);
     while (cfg->slots[s] != 0)
         s = (s + 1) % (size_t)cfg->nslots;
     cfg->slots[s] = ++cfg->nvalid;
+    return cfg->nvalid - 1;
 }
 
 void rs_config_free(rs_config *config)
@@ -344,6 +357,7 @@ void rs_config_free(rs_config *config)
     for (int i = 0; i < config->nvalid; i++)
         free(config->valid[i]);
     free(config->valid);
+    free(config->dims);
     free(config->slots);
     free(config->name);
     free(config);
@@ -847,6 +861,11 @@ rs_config *rs_config_clone(const rs_config *config)
         if (cfg->valid == NULL)
             goto fail;
         cfg->capvalid = config->nvalid;
+        cfg->dims = malloc((size_t)config->nvalid * sizeof *cfg->dims);
+        if (cfg->dims == NULL)
+            goto fail;
+        cfg->capdims = config->nvalid;
+        memcpy(cfg->dims, config->dims, (size_t)config->nvalid * sizeof *cfg->dims);
         for (int i = 0; i < config->nvalid; i++) {
             if ((cfg->valid[i] = dup_s(config->valid[i])) == NULL)
                 goto fail;
@@ -1258,8 +1277,11 @@ static const char *article(rs_config_node_type type)
     return type == RS_CONFIG_SCALAR ? "a scalar" : type == RS_CONFIG_MAP ? "a map" : "a sequence";
 }
 
-const rs_config_node *rs_config_get(rs_config_reader *reader, const rs_config_node *map,
-                                    const char *key, rs_config_node_type type, bool required)
+/* rs_config_get, also recording the dimension a number at the key is read in (dim -1: not a
+ * number). */
+static const rs_config_node *get_as(rs_config_reader *reader, const rs_config_node *map,
+                                    const char *key, rs_config_node_type type, bool required,
+                                    int dim)
 {
     if (reader == NULL || reader->config == NULL || key == NULL)
         return NULL;
@@ -1273,7 +1295,9 @@ const rs_config_node *rs_config_get(rs_config_reader *reader, const rs_config_no
     }
     char *path = join_path(map->path, key);
     if (path != NULL) {
-        valid_add(reader->config, path);
+        int i = valid_add(reader->config, path);
+        if (i >= 0 && dim >= 0)
+            reader->config->dims[i] = (signed char)dim;
         free(path);
     }
     entry *e = map_find(map, key);
@@ -1294,6 +1318,23 @@ const rs_config_node *rs_config_get(rs_config_reader *reader, const rs_config_no
     return e->value;
 }
 
+const rs_config_node *rs_config_get(rs_config_reader *reader, const rs_config_node *map,
+                                    const char *key, rs_config_node_type type, bool required)
+{
+    return get_as(reader, map, key, type, required, -1);
+}
+
+int rs_config_path_dimension(const rs_config *config, const char *path, rs_dimension *dim)
+{
+    int i = config != NULL && path != NULL ? valid_find(config, path) : -1;
+    if (i < 0)
+        return -1;
+    if (config->dims[i] < 0)
+        return 1;
+    *dim = (rs_dimension)config->dims[i];
+    return 0;
+}
+
 static int node_to_quantity(rs_config_reader *reader, const rs_config_node *node,
                             rs_dimension dim, double *value)
 {
@@ -1308,7 +1349,7 @@ static int node_to_quantity(rs_config_reader *reader, const rs_config_node *node
 double rs_config_quantity(rs_config_reader *reader, const rs_config_node *map, const char *key,
                           rs_dimension dim, double fallback, bool required)
 {
-    const rs_config_node *n = rs_config_get(reader, map, key, RS_CONFIG_SCALAR, required);
+    const rs_config_node *n = get_as(reader, map, key, RS_CONFIG_SCALAR, required, (int)dim);
     double v;
     if (n == NULL || node_to_quantity(reader, n, dim, &v) != 0)
         return fallback;
@@ -1330,7 +1371,7 @@ static double quantity_bounded(rs_config_reader *reader, const rs_config_node *m
                                const char *key, rs_dimension dim, double fallback, bool required,
                                double lo, double hi, bool lo_open)
 {
-    const rs_config_node *n = rs_config_get(reader, map, key, RS_CONFIG_SCALAR, required);
+    const rs_config_node *n = get_as(reader, map, key, RS_CONFIG_SCALAR, required, (int)dim);
     double v;
     if (n == NULL || node_to_quantity(reader, n, dim, &v) != 0)
         return fallback;
@@ -1416,7 +1457,8 @@ bool rs_config_bool(rs_config_reader *reader, const rs_config_node *map, const c
 int rs_config_integer(rs_config_reader *reader, const rs_config_node *map, const char *key,
                       int fallback, bool required, int lo, int hi)
 {
-    const rs_config_node *n = rs_config_get(reader, map, key, RS_CONFIG_SCALAR, required);
+    const rs_config_node *n = get_as(reader, map, key, RS_CONFIG_SCALAR, required,
+                                     (int)RS_DIM_NONE);
     if (n == NULL)
         return fallback;
     const char *s = n->scalar;

@@ -78,6 +78,13 @@ void rs_config_fail(rs_config_reader *reader, const rs_config_node *node, const 
 const rs_config_node *rs_config_get(rs_config_reader *reader, const rs_config_node *map,
                                     const char *key, rs_config_node_type type, bool required);
 
+/* The dimension a getter read `path` in as a number ("launch.speed": RS_DIM_SPEED; a
+ * dimensionless value or an integer: RS_DIM_NONE), present or not, once a reader has read
+ * config: 0 and *dim; 1 when a getter asked for path but not as a number (text, a choice, a
+ * flag, a map or a sequence); -1 when none asked for it. What a batch checks a --vary's units
+ * against before any run. */
+int rs_config_path_dimension(const rs_config *config, const char *path, rs_dimension *dim);
+
 /* Typed getters: absent and not required -> fallback. */
 double rs_config_quantity(rs_config_reader *reader, const rs_config_node *map, const char *key,
                           rs_dimension dim, double fallback, bool required);
