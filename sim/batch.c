@@ -2,7 +2,6 @@
 
 #include "sim/base/error.h"
 
-#include <limits.h>
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -173,18 +172,18 @@ static long run_local(const rs_batch_def *def, long first, long count, rs_batch_
 }
 
 #ifdef ROLLSIM_WITH_MPI
-/* After the jobs: the first `done` results to def->finished, in order; how many it took. */
-static long hand_on_all(const rs_batch_def *def, const rs_batch_result *results, long done)
+/* Results[0 .. n - 1], jobs def->first + offset on, to def->finished in order; how many it
+ * took. */
+static long hand_on_all(const rs_batch_def *def, long offset, const rs_batch_result *results,
+                        long n)
 {
-    for (long j = 0; j < done; j++)
-        if (def->finished && def->finished(def->finished_data, def->first + j, &results[j]) != 0)
+    for (long j = 0; j < n; j++)
+        if (def->finished &&
+            def->finished(def->finished_data, def->first + offset + j, &results[j]) != 0)
             return j;
-    return done;
+    return n;
 }
 
-/* Under mpirun: the jobs in contiguous blocks, one per process, then every process gets every
- * result (all take the same decisions afterwards, as calibration needs). A job's result does not
- * depend on which process ran it, so the output is the single process's, byte for byte. */
 static bool mpi_running(int *rank, int *size)
 {
     int initialized = 0, finalized = 0;
@@ -201,12 +200,10 @@ static long block_start(long count, int rank, int size)
     return (long)((double)count * rank / size);
 }
 
-/* The jobs done from the first, over every process: the blocks done whole, and the start of the
- * first that is not. */
-static long done_over_processes(long count, int size, long mine)
+/* The jobs done from the first of a round of `count`, over every process: the blocks done
+ * whole, and the start of the first that is not. dones: room for `size`. */
+static long done_over_processes(long count, int size, long mine, long *dones)
 {
-    long *dones = malloc((size_t)size * sizeof *dones);
-    if (!dones) return 0;
     MPI_Allgather(&mine, 1, MPI_LONG, dones, 1, MPI_LONG, MPI_COMM_WORLD);
     long done = 0;
     for (int r = 0; r < size; r++) {
@@ -214,29 +211,55 @@ static long done_over_processes(long count, int size, long mine)
         done = a + dones[r];
         if (dones[r] < b - a) break;
     }
-    free(dones);
     return done;
 }
 
+/* Under mpirun: the jobs in rounds, a few per process and thread each; a round's jobs in
+ * contiguous blocks, one per process, run, then gathered by every process (all take the same
+ * decisions afterwards, as calibration needs) and handed on in order. So the rows stream out
+ * round by round as they do from threads, and whether to stop (a signal on any process, a row
+ * that could not be written) is agreed on between rounds: every process stops after the same
+ * row. A job's result does not depend on which process ran it, so the output is the single
+ * process's, byte for byte. */
 static bool run_distributed(const rs_batch_def *def, rs_batch_result *results, long *done)
 {
     int rank, size;
     if (!mpi_running(&rank, &size)) return false;
-    long lo = block_start(def->count, rank, size), hi = block_start(def->count, rank + 1, size);
-    rs_batch_def mine = *def;
-    if (rank != 0) mine.progress = NULL;
-    long mine_done = run_local(&mine, def->first + lo, hi - lo, results + lo, false);
-    *done = done_over_processes(def->count, size, mine_done);
-    int *counts = malloc((size_t)size * sizeof *counts), *offsets = malloc((size_t)size * sizeof *offsets);
-    for (int r = 0; r < size; r++) {
-        long a = block_start(def->count, r, size), b = block_start(def->count, r + 1, size);
-        counts[r] = (int)((b - a) * (long)sizeof *results);
-        offsets[r] = (int)(a * (long)sizeof *results);
+    int per_process = 2 * rs_batch_threads(def->threads);
+    MPI_Allreduce(MPI_IN_PLACE, &per_process, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    long round = (long)per_process * size;
+    int *counts = malloc((size_t)size * sizeof *counts);
+    int *offsets = malloc((size_t)size * sizeof *offsets);
+    long *dones = malloc((size_t)size * sizeof *dones);
+    rs_batch_def mine = *def;   /* progress and rows once a round is gathered, not per job */
+    mine.progress = NULL;
+    mine.finished = NULL;
+    *done = 0;
+    int stop = !counts || !offsets || !dones;   /* agreed on: no process left waiting */
+    MPI_Allreduce(MPI_IN_PLACE, &stop, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    for (long start = 0; !stop && start < def->count; start += round) {
+        long n = def->count - start < round ? def->count - start : round;
+        long lo = block_start(n, rank, size), hi = block_start(n, rank + 1, size);
+        long mine_done = run_local(&mine, def->first + start + lo, hi - lo,
+                                   results + start + lo, false);
+        long round_done = done_over_processes(n, size, mine_done, dones);
+        for (int r = 0; r < size; r++) {
+            long a = block_start(n, r, size), b = block_start(n, r + 1, size);
+            counts[r] = (int)((b - a) * (long)sizeof *results);
+            offsets[r] = (int)(a * (long)sizeof *results);
+        }
+        MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, results + start, counts, offsets,
+                       MPI_BYTE, MPI_COMM_WORLD);
+        long handed = hand_on_all(def, start, results + start, round_done);
+        MPI_Allreduce(MPI_IN_PLACE, &handed, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
+        *done = start + handed;
+        stop = handed < n || stop_asked(def);
+        MPI_Allreduce(MPI_IN_PLACE, &stop, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+        if (rank == 0 && def->progress) def->progress(def->progress_data, *done, def->count);
     }
-    MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, results, counts, offsets, MPI_BYTE,
-                   MPI_COMM_WORLD);
     free(counts);
     free(offsets);
+    free(dones);
     return true;
 }
 #endif
@@ -245,9 +268,7 @@ long rs_batch_run(const rs_batch_def *def, rs_batch_result *results)
 {
 #ifdef ROLLSIM_WITH_MPI
     long done;
-    if ((double)def->count * sizeof *results < (double)INT_MAX &&
-        run_distributed(def, results, &done))
-        return hand_on_all(def, results, done);
+    if (run_distributed(def, results, &done)) return done;
 #endif
     return run_local(def, def->first, def->count, results, true);
 }

@@ -62,7 +62,8 @@ typedef struct rs_batch_def {
     rs_batch_finished_fn finished;       /* may be NULL */
     void *finished_data;
     /* May be NULL. Once *stop is non-zero (a signal handler sets it) no job is started; those
-     * running finish. Under MPI the results reach `finished` only once every process is done. */
+     * running finish. Under MPI the results reach `finished` round by round, once every
+     * process has done its share of the round (sim/batch.c). */
     const volatile sig_atomic_t *stop;
 } rs_batch_def;
 

@@ -21,7 +21,9 @@
 #include "tools/run_output.h"
 
 /* After the rollsim headers, as the system headers define macros with common names. */
+#include <signal.h>
 #include <sys/wait.h>
+#include <time.h>
 
 /* ---- running the command line ---------------------------------------------------------- */
 
@@ -564,6 +566,99 @@ static void test_mpi_montecarlo_matches_single_process(void **state)
 #endif
 }
 
+#ifdef ROLLSIM_MPIRUN
+static long count_lines(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    long lines = 0;
+    for (int c; (c = fgetc(f)) != EOF;) lines += c == '\n';
+    fclose(f);
+    return lines;
+}
+
+/* `mpirun -np 2 rollsim ARGS --out OUT` stopped by SIGTERM (what mpirun sends every process on
+ * Ctrl-C) once OUT.partial holds a row: the rows finished stay in OUT.partial, in order, OUT is
+ * not there, and `--resume` under mpirun gives the bytes of one process's uninterrupted batch. */
+static void check_mpi_interrupt_and_resume(temp_dir *dir, const char *args, long rows)
+{
+    const char *one = temp_output(dir, "one.csv"), *two = temp_output(dir, "two.csv");
+    const char *partial = temp_output(dir, "two.csv.partial");
+    const char *printed = temp_output(dir, "stdout.txt"), *log = temp_output(dir, "log.txt");
+    char command[2048];
+    snprintf(command, sizeof command, "'%s' %s --quiet --out '%s' >/dev/null 2>'%s'",
+             ROLLSIM_BINARY, args, one, log);
+    assert_int_equal(shell_status(command), 0);
+    snprintf(command, sizeof command,
+             "exec '%s' --oversubscribe --allow-run-as-root -np 2 '%s' %s --quiet --out '%s' "
+             ">/dev/null 2>'%s'", ROLLSIM_MPIRUN, ROLLSIM_BINARY, args, two, log);
+    pid_t mpirun = fork();
+    assert_true(mpirun >= 0);
+    if (mpirun == 0) {
+        execl("/bin/sh", "sh", "-c", command, (char *)NULL);
+        _exit(127);
+    }
+    const struct timespec tick = {0, 2000000};
+    int status;
+    for (int waited = 0; count_lines(partial) < 2; waited++) {   /* a row, not a guessed time */
+        if (waitpid(mpirun, &status, WNOHANG) == mpirun)
+            fail_msg("mpirun ended (status %d) before a row was in %s", status, partial);
+        if (waited > 60 * 500) fail_msg("no row in %s after a minute", partial);
+        nanosleep(&tick, NULL);
+    }
+    assert_int_equal(kill(mpirun, SIGTERM), 0);
+    assert_int_equal(waitpid(mpirun, &status, 0), mpirun);
+    char *said = read_whole_file(log);
+    assert_contains(said, "interrupted (SIGTERM)");
+    assert_contains(said, partial);
+    free(said);
+    assert_int_equal(access(two, F_OK), -1);   /* whole or absent */
+    long kept = count_lines(partial) - 1;
+    assert_true(kept >= 1);
+    assert_true(kept < rows);
+    char *a = read_whole_file(one), *b = read_whole_file(partial);
+    assert_int_equal(strncmp(a, b, strlen(b)), 0);   /* the first rows, in order */
+    free(b);
+    char resume[1024];
+    snprintf(resume, sizeof resume, "%s --resume", args);
+    mpirun_two(resume, two, printed, log);
+    said = read_whole_file(log);
+    assert_contains(said, "resuming");
+    free(said);
+    b = read_whole_file(two);
+    assert_string_equal(a, b);
+    assert_int_equal(count_lines(two), rows + 1);
+    free(a);
+    free(b);
+}
+#endif
+
+static void test_mpi_interrupted_sweep_keeps_its_rows_and_resumes(void **state)
+{
+#ifdef ROLLSIM_MPIRUN
+    check_mpi_interrupt_and_resume(*state, "sweep '" DEFAULT_SCENARIO "' --threads 1 "
+                                   "--vary launch.speed=28mph:34mph:40 "
+                                   "--vary vehicle.contact.roof.friction=0.1:0.3:30", 1200);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
+static void test_mpi_interrupted_montecarlo_keeps_its_rows_and_resumes(void **state)
+{
+#ifdef ROLLSIM_MPIRUN
+    check_mpi_interrupt_and_resume(*state, "montecarlo '" DEFAULT_SCENARIO "' --threads 1 "
+                                   "--samples 1200 --seed 7 "
+                                   "--vary 'launch.speed=normal(31mph,0.5mph)' "
+                                   "--vary 'vehicle.contact.roof.friction=uniform(0.12,0.25)'",
+                                   1200);
+#else
+    (void)state;
+    skip();
+#endif
+}
+
 /* ---- 5. calibration ------------------------------------------------------------------------ */
 
 /* A truth where the outcome is smooth in the roof friction (4 quarter-turns, on the wheels, for
@@ -1050,6 +1145,8 @@ int main(void)
         WITH_DIR(test_montecarlo_rows_match_separate_runs),
         WITH_DIR(test_mpi_sweep_matches_single_process),
         WITH_DIR(test_mpi_montecarlo_matches_single_process),
+        WITH_DIR(test_mpi_interrupted_sweep_keeps_its_rows_and_resumes),
+        WITH_DIR(test_mpi_interrupted_montecarlo_keeps_its_rows_and_resumes),
         WITH_DIR(test_calibrate_reproduces_synthetic_targets),
         cmocka_unit_test(test_sweep_malformed_vary_is_named),
         cmocka_unit_test(test_sweep_without_vary_is_refused),

@@ -211,6 +211,8 @@ int rs_batch_stream_run(rs_batch_stream *s, rs_batch_def *def, rs_batch_result *
     }
     if (rs_batch_stream_close(s, complete, err) != 0) return RS_EXIT_FAILURE;
     if (complete) return RS_EXIT_OK;
+    if (s->owns_rows) return 128 + (signal_number ? signal_number : SIGINT);   /* the first
+                                                         process of mpirun says it for all */
     if (where)
         fprintf(err, "rollsim %s: interrupted (%s): kept the %ld finished rows of %ld in %s",
                 s->command, rs_interrupt_name(signal_number), rows, s->table->rows, partial);
