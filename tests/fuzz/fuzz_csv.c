@@ -18,7 +18,10 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
     (void)argc;
     (void)argv;
-    snprintf(g_path, sizeof g_path, "/tmp/rollsim-fuzz-csv-XXXXXX");
+    /* In memory (tmpfs) where there is one: on ext4, rewriting the file each input made it
+     * flush on close, most of the target's time. */
+    snprintf(g_path, sizeof g_path, "%s/rollsim-fuzz-csv-XXXXXX",
+             access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp");
     int fd = mkstemp(g_path);
     g_sink = fopen("/dev/null", "w");
     if (fd < 0 || g_sink == NULL) abort();   /* the fuzzer's own setup */

@@ -9,11 +9,17 @@
 
 enum { FUZZ_RUN_STEPS = 24 };   /* enough to reach ODE and the ground; cheap enough to fuzz */
 
+/* One buffer for every input: a fresh 70 kB allocation each time costs the fuzzer more (page
+ * faults under ASan's quarantine) than reading the scenario does. */
+static rs_scenario *g_scenario;
+
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
     (void)argc;
     (void)argv;
     rs_sim_init();
+    g_scenario = malloc(sizeof *g_scenario);
+    if (g_scenario == NULL) abort();   /* the fuzzer's own setup */
     return 0;
 }
 
@@ -23,8 +29,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (text == NULL) return 0;
     rs_config *config = NULL;
     char err[512];
-    rs_scenario *scenario = malloc(sizeof *scenario);
-    if (scenario != NULL && rs_config_parse("fuzz.yaml", text, &config, err, sizeof err) == 0 &&
+    rs_scenario *scenario = g_scenario;
+    if (rs_config_parse("fuzz.yaml", text, &config, err, sizeof err) == 0 &&
         rs_scenario_read(config, scenario, err, sizeof err) == 0) {
         if (scenario->settings.max_steps > FUZZ_RUN_STEPS)
             scenario->settings.max_steps = FUZZ_RUN_STEPS;
@@ -33,7 +39,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         rs_run_free(&run);
     }
     rs_config_free(config);
-    free(scenario);
     free(text);
     return 0;
 }
