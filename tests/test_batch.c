@@ -6,6 +6,7 @@
 #include "tests/test_helpers.h"
 #include "tests/read_file.h"
 #include "tests/cli_run.h"
+#include "tests/batch_child.h"
 #include "tests/temp_dir.h"
 
 #include <cjson/cJSON.h>
@@ -23,7 +24,6 @@
 /* After the rollsim headers, as the system headers define macros with common names. */
 #include <signal.h>
 #include <sys/wait.h>
-#include <time.h>
 
 /* ---- running the command line ---------------------------------------------------------- */
 
@@ -567,16 +567,6 @@ static void test_mpi_montecarlo_matches_single_process(void **state)
 }
 
 #ifdef ROLLSIM_MPIRUN
-static long count_lines(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (!f) return 0;
-    long lines = 0;
-    for (int c; (c = fgetc(f)) != EOF;) lines += c == '\n';
-    fclose(f);
-    return lines;
-}
-
 /* `mpirun -np 2 rollsim ARGS --out OUT` stopped by SIGTERM (what mpirun sends every process on
  * Ctrl-C) once OUT.partial holds a row: the rows finished stay in OUT.partial, in order, OUT is
  * not there, and `--resume` under mpirun gives the bytes of one process's uninterrupted batch. */
@@ -598,14 +588,8 @@ static void check_mpi_interrupt_and_resume(temp_dir *dir, const char *args, long
         execl("/bin/sh", "sh", "-c", command, (char *)NULL);
         _exit(127);
     }
-    const struct timespec tick = {0, 2000000};
+    wait_for_a_row(mpirun, partial);
     int status;
-    for (int waited = 0; count_lines(partial) < 2; waited++) {   /* a row, not a guessed time */
-        if (waitpid(mpirun, &status, WNOHANG) == mpirun)
-            fail_msg("mpirun ended (status %d) before a row was in %s", status, partial);
-        if (waited > 60 * 500) fail_msg("no row in %s after a minute", partial);
-        nanosleep(&tick, NULL);
-    }
     assert_int_equal(kill(mpirun, SIGTERM), 0);
     assert_int_equal(waitpid(mpirun, &status, 0), mpirun);
     char *said = read_whole_file(log);

@@ -5,6 +5,7 @@
 #include "tests/test_helpers.h"
 #include "tests/read_file.h"
 #include "tests/cli_run.h"
+#include "tests/batch_child.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -261,17 +262,6 @@ static void test_lost_standard_output_is_a_failure(void **state)
 
 /* ---- interrupted batches -------------------------------------------------------------------- */
 
-/* Lines in a file (0 when it is missing). */
-static long count_lines(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (!f) return 0;
-    long lines = 0;
-    for (int c; (c = fgetc(f)) != EOF;) lines += c == '\n';
-    fclose(f);
-    return lines;
-}
-
 /* Starts "rollsim args..." as a child, waits until `partial` holds the header and a row, sends
  * `signal_number`, and returns the child's exit status. */
 static int interrupt_batch(const char *const *args, const char *partial, int signal_number,
@@ -291,15 +281,8 @@ static int interrupt_batch(const char *const *args, const char *partial, int sig
         execv(ROLLSIM_BINARY, argv);
         _exit(127);
     }
-    /* No sleeping for a guessed time: a row in the file is what is waited for. */
-    const struct timespec tick = {0, 2000000};
+    wait_for_a_row(child, partial);
     int status;
-    for (int waited = 0; count_lines(partial) < 2; waited++) {
-        if (waitpid(child, &status, WNOHANG) == child)
-            fail_msg("the batch ended (status %d) before it wrote a row to %s", status, partial);
-        if (waited > 60 * 500) fail_msg("no row in %s after a minute", partial);
-        nanosleep(&tick, NULL);
-    }
     assert_int_equal(kill(child, signal_number), 0);
     assert_int_equal(waitpid(child, &status, 0), child);
     assert_true(WIFEXITED(status));
