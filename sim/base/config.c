@@ -1547,14 +1547,20 @@ static const entry *first_unused(const rs_config_node *node)
 }
 
 /* Levenshtein distance; row is scratch of at least strlen(b) + 1 ints. */
-static int edit_distance(const char *a, const char *b, int *row)
+/* The edit distance of a and b, or `limit` as soon as it cannot be below limit: the lengths
+ * differ by that much, or a whole row is at it (the least of a row never falls in the rows
+ * after it). So paths far from the nearest found so far cost little. */
+static int edit_distance(const char *a, const char *b, int *row, int limit)
 {
-    int nb = (int)strlen(b);
+    int na = (int)strlen(a), nb = (int)strlen(b);
+    if (abs(na - nb) >= limit)
+        return limit;
     for (int j = 0; j <= nb; j++)
         row[j] = j;
-    for (int i = 1; a[i - 1] != '\0'; i++) {
+    for (int i = 1; i <= na; i++) {
         int diag = row[0];
         row[0] = i;
+        int least = i;
         for (int j = 1; j <= nb; j++) {
             int up = row[j];
             int best = diag + (a[i - 1] != b[j - 1]);
@@ -1564,7 +1570,11 @@ static int edit_distance(const char *a, const char *b, int *row)
                 best = row[j - 1] + 1;
             row[j] = best;
             diag = up;
+            if (best < least)
+                least = best;
         }
+        if (least >= limit)
+            return limit;
     }
     return row[nb];
 }
@@ -1588,11 +1598,11 @@ static bool same_root(const char *a, const char *b)
 /* How far a typed path is from a valid one: the edit distance, except that a valid path with
  * the same root and the same last key is next to it (vehicle.track: vehicle.template.track),
  * however many levels it has in between. */
-static int path_distance(const char *typed, const char *valid, int *row)
+static int path_distance(const char *typed, const char *valid, int *row, int limit)
 {
     if (same_root(typed, valid) && strcmp(leaf_name(typed), leaf_name(valid)) == 0)
         return 1;
-    return edit_distance(typed, valid, row);
+    return edit_distance(typed, valid, row, limit);
 }
 
 /* " (nearest valid: a, b, c)" or "" when nothing was asked for. */
@@ -1612,7 +1622,10 @@ static void nearest_valid(const rs_config *cfg, const char *path, char *buf, siz
     for (int i = 0; i < cfg->nvalid; i++) {
         if (strcmp(cfg->valid[i], path) == 0)
             continue;
-        int d = path_distance(path, cfg->valid[i], row);
+        /* Only a distance below the farthest of NEAREST found so far matters: ties keep the
+         * order first asked. */
+        int limit = nbest < NEAREST ? INT_MAX : dist[NEAREST - 1];
+        int d = path_distance(path, cfg->valid[i], row, limit);
         int at = nbest;
         while (at > 0 && dist[at - 1] > d) /* ties keep the order first asked */
             at--;
