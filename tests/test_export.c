@@ -850,8 +850,9 @@ static void expected_title(const char *name, const char *from, const char *to,
 }
 
 /* One title for a run with overrides: the scenario's name at the run's speed and the --set in
- * brackets, in the printed report, summary.json's "title" (its "scenario" still the scenario's
- * own name), the plot headings, the HTML report and the glTF scene; none says 31 mph. */
+ * brackets, in the printed report, summary.json's "title" (its "scenario" the name at the run's
+ * speed, "scenario_file_name" the file's own), the plot headings, the HTML report and the glTF
+ * scene; none says 31 mph. */
 static void test_run_title_names_the_overrides(void **state)
 {
     (void)state;
@@ -875,7 +876,11 @@ static void test_run_title_names_the_overrides(void **state)
     char *text = read_text(path);
     cJSON *summary = cJSON_Parse(text);
     free(text);
-    assert_string_equal(string_of(summary, "scenario"), sc->name);
+    char at_speed[RS_RUN_TITLE_MAX];
+    expected_title(sc->name, "31 mph", "33.5 mph", "", at_speed, sizeof at_speed);
+    at_speed[strlen(at_speed) - 3] = '\0';   /* no overrides: without " ()" */
+    assert_string_equal(string_of(summary, "scenario"), at_speed);
+    assert_string_equal(string_of(summary, "scenario_file_name"), sc->name);
     assert_string_equal(string_of(summary, "title"), expected);
     /* A summary of an older rollsim, without "title": the same title from its overrides. */
     char title[RS_RUN_TITLE_MAX];

@@ -245,7 +245,9 @@ static void put_identity(FILE *out, const rs_report_inputs *in)
     text_row(out, "report by rollsim", "report_version", ROLLSIM_VERSION);
     char title[RS_RUN_TITLE_MAX];
     text_row(out, "run", "title", rs_summary_title(s, title, sizeof title));
-    text_row(out, "scenario, as its file names it", "scenario", summary_text(s, "scenario"));
+    const char *own = summary_text(s, "scenario_file_name");   /* older summaries: "scenario" */
+    text_row(out, "scenario, as its file names it", "scenario",
+             own && *own ? own : summary_text(s, "scenario"));
     text_row(out, "scenario file", "scenario_file", summary_text(s, "scenario_file"));
     row_start(out, "--set overrides", "overrides");
     const char *overrides[RS_PLOT_MAX_OVERRIDES];

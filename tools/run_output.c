@@ -173,6 +173,15 @@ static const char *title_of(char *out, size_t size, const char *scenario_name, d
     return out;
 }
 
+const char *rs_run_scenario_name(char *out, size_t size, const rs_scenario *scenario,
+                                 const char *const *overrides, int override_count)
+{
+    bool speed_set = false;
+    for (int i = 0; i < override_count; i++) speed_set = speed_set || sets_launch_speed(overrides[i]);
+    name_at_speed(out, size, scenario->name, speed_set ? launch_speed(scenario) : NAN);
+    return out;
+}
+
 const char *rs_run_title(char *out, size_t size, const rs_scenario *scenario,
                          const char *const *overrides, int override_count)
 {
@@ -204,9 +213,12 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
     const double g = RS_STANDARD_GRAVITY;
     cJSON *j = cJSON_CreateObject();
     cJSON_AddStringToObject(j, "rollsim_version", ROLLSIM_VERSION);
-    /* The scenario's own name, as older readers take it; the run's, overrides and all, apart. */
+    /* The scenario at the run's speed (rs_run_scenario_name), its name as its file gives it, and
+     * the run's title, overrides and all. */
     char title[RS_RUN_TITLE_MAX];
-    cJSON_AddStringToObject(j, "scenario", sc->name);
+    cJSON_AddStringToObject(j, "scenario", rs_run_scenario_name(title, sizeof title, sc, overrides,
+                                                                override_count));
+    cJSON_AddStringToObject(j, "scenario_file_name", sc->name);
     cJSON_AddStringToObject(j, "title", rs_run_title(title, sizeof title, sc, overrides,
                                                      override_count));
     cJSON_AddStringToObject(j, "vehicle", sc->vehicle.name);

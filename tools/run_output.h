@@ -26,6 +26,10 @@ int rs_summary_overrides(const cJSON *summary, const char **items, int max);
  * summary.json's "title", the plot headings, the HTML report's title and the glTF scene. Cut
  * with "..." to fit size. */
 enum { RS_RUN_TITLE_MAX = 1024 };
+/* The scenario's name at the run's speed: rs_run_title without the overrides (summary.json's
+ * "scenario"; "scenario_file_name" is the name as the file gives it). */
+const char *rs_run_scenario_name(char *out, size_t size, const rs_scenario *scenario,
+                                 const char *const *overrides, int override_count);
 const char *rs_run_title(char *out, size_t size, const rs_scenario *scenario,
                          const char *const *overrides, int override_count);
 /* The title of the run a summary.json describes: its "title", or for a summary of an older
