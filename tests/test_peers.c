@@ -226,6 +226,15 @@ static void bench_peer_ode_prints_both_rates_and_the_ratio(void **state)
     assert_contains(run.out, "peak roll rate");
     assert_contains(run.out, "ode (1 -> 0.5 ms): ");
     assert_contains(run.out, "rollsim (flight 5 -> 2.5 ms");
+    double metres = number_after(run.out, "roll distance [m]");
+    free_run(&run);
+    /* --units us: the same outcomes, distances in feet (0.3048 m, printed to 0.01) */
+    run = run_cli((const char *[]){"bench", DEFAULT_SCENARIO, "--peer", "ode", "--runs", "1",
+                                   "--units", "us", NULL});
+    assert_int_equal(run.status, 0);
+    double feet = number_after(run.out, "roll distance [ft]");
+    assert_true(fabs(feet * 0.3048 - metres) < 0.01);
+    assert_null(strstr(run.out, "roll distance [m]"));
     free_run(&run);
 }
 

@@ -155,6 +155,13 @@ static outcome_measures peer_measures(const rs_peer_outcome *o)
                               o->peak_roll_rate, o->steps};
 }
 
+/* Distances as the run report gives them: m, or ft. */
+static const char *distance_unit(rs_unit_system units) { return units == RS_UNITS_US ? "ft" : "m"; }
+static double distance_out(double metres, rs_unit_system units)
+{
+    return units == RS_UNITS_US ? metres / 0.3048 : metres;
+}
+
 enum { OUTCOME_COLUMNS = 4 };   /* rollsim, rollsim halved, the peer, the peer halved */
 
 static void print_outcome_row(FILE *out, const char *label,
@@ -180,8 +187,10 @@ static void print_outcome_row(FILE *out, const char *label,
     } while (0)
 
 static void print_outcomes(FILE *out, const char *const headings[OUTCOME_COLUMNS],
-                           const outcome_measures columns[OUTCOME_COLUMNS])
+                           const outcome_measures columns[OUTCOME_COLUMNS], rs_unit_system units)
 {
+    char distance[48];
+    snprintf(distance, sizeof distance, "roll distance [%s]", distance_unit(units));
     fprintf(out, "\n");
     print_outcome_row(out, "outcome", headings);
     const char *cells[OUTCOME_COLUMNS];
@@ -193,7 +202,7 @@ static void print_outcomes(FILE *out, const char *const headings[OUTCOME_COLUMNS
         cells[c] = rs_rest_orientation_name(columns[c].rest_orientation);
     print_outcome_row(out, "rest orientation", cells);
     NUMBER_ROW("trip [s]", "%.3f", m->trip_time);
-    NUMBER_ROW("roll distance [m]", "%.2f", m->roll_distance);
+    NUMBER_ROW(distance, "%.2f", distance_out(m->roll_distance, units));
     NUMBER_ROW("duration [s]", "%.3f", m->duration);
     NUMBER_ROW("peak roll rate [deg/s]", "%.1f", m->peak_roll_rate * 180.0 / M_PI);
     NUMBER_ROW("steps", "%ld", m->steps);
@@ -213,13 +222,15 @@ static bool unchanged(const outcome_measures *a, const outcome_measures *b)
 }
 
 static void print_convergence(FILE *out, const char *who, const outcome_measures *a,
-                              const outcome_measures *b)
+                              const outcome_measures *b, rs_unit_system units)
 {
-    fprintf(out, "  %s: %s, quarter-turns %d -> %d, rest %s -> %s, roll distance %.2f -> %.2f m "
+    fprintf(out, "  %s: %s, quarter-turns %d -> %d, rest %s -> %s, roll distance %.2f -> %.2f %s "
             "(%+.1f %%), duration %.3f -> %.3f s (%+.1f %%): %s\n", who,
             a->end == b->end ? rs_run_end_name(b->end) : "END CHANGES", a->quarter_turns,
             b->quarter_turns, rs_rest_orientation_name(a->rest_orientation),
-            rs_rest_orientation_name(b->rest_orientation), a->roll_distance, b->roll_distance,
+            rs_rest_orientation_name(b->rest_orientation),
+            distance_out(a->roll_distance, units),
+            distance_out(b->roll_distance, units), distance_unit(units),
             100.0 * relative_change(a->roll_distance, b->roll_distance), a->duration,
             b->duration, 100.0 * relative_change(a->duration, b->duration),
             unchanged(a, b) ? "unchanged" : "CHANGES");
@@ -287,7 +298,8 @@ static const rs_peer_engine *find_peer(const char *name, FILE *err)
 }
 
 static int compare_and_report(const rs_scenario *scenario, peer_side *peer, rollsim_side *own,
-                              long runs, double budget, FILE *out, char *err, size_t errlen)
+                              long runs, double budget, rs_unit_system units, FILE *out,
+                              char *err, size_t errlen)
 {
     const char *name = peer->engine->name;
     rate_sampler samplers[2] = {{.rollover = rollsim_rollover, .context = own},
@@ -321,22 +333,22 @@ static int compare_and_report(const rs_scenario *scenario, peer_side *peer, roll
                                                    peer_heading[1]};
     const outcome_measures columns[OUTCOME_COLUMNS] = {own_outcome, own_halved, peer_outcome,
                                                        peer_halved};
-    print_outcomes(out, headings, columns);
+    print_outcomes(out, headings, columns, units);
     fprintf(out, "\nconvergence, step halved (unchanged: the same end, quarter-turns and rest "
             "orientation, roll distance and duration within %g %%):\n", 100 * CONVERGED_FRACTION);
     char label[96];
     snprintf(label, sizeof label, "rollsim (flight %g -> %g ms, contact %g -> %g ms)",
              1e3 * scenario->settings.flight_step, 0.5e3 * scenario->settings.flight_step,
              1e3 * scenario->settings.contact_step, 0.5e3 * scenario->settings.contact_step);
-    print_convergence(out, label, &own_outcome, &own_halved);
+    print_convergence(out, label, &own_outcome, &own_halved, units);
     snprintf(label, sizeof label, "%s (%g -> %g ms)", name, 1e3 * settings.step,
              0.5e3 * settings.step);
-    print_convergence(out, label, &peer_outcome, &peer_halved);
+    print_convergence(out, label, &peer_outcome, &peer_halved, units);
     return 0;
 }
 
 int rs_bench_peer(const rs_scenario *scenario, const char *peer, long runs, double budget,
-                  FILE *out, FILE *err)
+                  rs_unit_system units, FILE *out, FILE *err)
 {
     const rs_peer_engine *engine = find_peer(peer, err);
     if (!engine) return RS_EXIT_USAGE;
@@ -351,7 +363,7 @@ int rs_bench_peer(const rs_scenario *scenario, const char *peer, long runs, doub
     rs_sim_init();
     rs_sim_thread_init();
     rollsim_side own = {.scenario = scenario};
-    int status = compare_and_report(scenario, &peer_run, &own, runs, budget, out, why,
+    int status = compare_and_report(scenario, &peer_run, &own, runs, budget, units, out, why,
                                     sizeof why);
     if (status == 0 && (fflush(out) != 0 || ferror(out))) {
         snprintf(why, sizeof why, "writing the comparison to standard output failed");

@@ -15,6 +15,7 @@ static const rs_option_spec bench_options[] = {
      "instead: sweep throughput on 1 thread and on all, and a 10,000-sample Monte Carlo"},
     {"peer", RS_OPTION_TEXT, RS_DIM_NONE,
      "instead: rollsim against another engine on the same vehicle and release (ode, mujoco)"},
+    {"units", RS_OPTION_TEXT, RS_DIM_NONE, "output units of --peer's outcomes: si (default) or us"},
 };
 enum { BENCH_OPTION_COUNT = sizeof bench_options / sizeof bench_options[0] };
 
@@ -22,7 +23,7 @@ void rs_help_bench(FILE *out)
 {
     fprintf(out,
             "usage: rollsim bench [SCENARIO.yaml] [--runs N | --seconds T] [--set KEY=VALUE ...]\n"
-            "                     [--peer NAME | --batch]\n\n"
+            "                     [--peer NAME [--units si|us] | --batch]\n\n"
             "Runs the scenario (default configs/scenarios/j2114-ford-suv.yaml) repeatedly on one\n"
             "thread with file output off and prints full rollovers per second, the time per\n"
             "rollover, and checks that every run gave the same state hash. The runs go in five\n"
@@ -159,8 +160,13 @@ int rs_cmd_bench(int argc, char **argv, FILE *out, FILE *err)
     rs_scenario *scenario;
     if (rs_load_scenario_option(&set, &scenario, err) != 0) return RS_EXIT_FAILURE;
     if (rs_option_is_set(&set, "peer")) {
+        rs_unit_system units;
+        if (rs_read_unit_system(&set, &units, err) != 0) {
+            free(scenario);
+            return RS_EXIT_USAGE;
+        }
         int peer_status = rs_bench_peer(scenario, rs_option(&set, "peer")->text, runs, budget,
-                                        out, err);
+                                        units, out, err);
         free(scenario);
         return peer_status;
     }
