@@ -29,7 +29,9 @@ rs_sim_settings rs_default_sim_settings(void)
      * paper's impacts rolled 19-32 deg each (docs/sequence.md); 40 deg leaves all of them their
      * measured duration and stops an impact at 500 deg/s spanning 100 deg of roll. */
     s.impact_roll_span = 40.0 * M_PI / 180.0;
-    s.rebound_speed = INFINITY;
+    /* A structure's elastic limit: past it the crush is plastic, so the contact point leaves at
+     * most this fast (docs/sequence.md). The paper's impacts leave at 0.89 m/s or less. */
+    s.rebound_speed = 1.0;
     s.sustained_contact_speed = 0.3;
     s.contact_margin = 0.005;
     /* A 2 t car on four points settles about 5 mm, critically damped; as a spring and damper

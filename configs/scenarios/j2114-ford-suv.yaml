@@ -30,6 +30,7 @@ settings:                    # the model settings (docs/sequence.md); these are 
   impulse: spread            # the impulse acts at a constant rate over the impact duration dt
                              # (phased, instant, literal: docs/sequence.md)
   impact_roll_span: 40 deg   # an impact lasts at most the time to roll 40 deg (the paper's: 19-32)
+  rebound_speed: 1 m/s       # the contact point leaves at most this fast (elastic limit)
   impact_speed_ratio: 1.0    # an impact when (1+e)|v_zc| >= 1.0 g dt and |v_zc| >= 0.3 m/s;
   sustained_contact_speed: 0.3 m/s   # slower touchdowns are sustained contact (docs/sequence.md)
   free_rolling_wheels: false # the test vehicle's wheels are taken as locked (in park): they
