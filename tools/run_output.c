@@ -10,6 +10,7 @@
 #include "sim/base/vec3.h"
 #include "tools/atomic_file.h"
 #include "tools/csv_cells.h"
+#include "tools/fixed_format.h"
 #include "tools/report.h"
 
 #define DEG (180.0 / M_PI)
@@ -407,6 +408,11 @@ void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, co
     fprintf(out, "  state hash %s\n", hash);
 }
 
+typedef struct trajectory_cell {
+    double value;
+    int decimals;
+} trajectory_cell;
+
 int rs_write_trajectory_csv(const char *path, const rs_run *run, rs_unit_system u, char *err,
                             size_t errlen)
 {
@@ -423,14 +429,36 @@ int rs_write_trajectory_csv(const char *path, const rs_run *run, rs_unit_system 
     rs_csv_write_headings(f, columns, sizeof columns / sizeof columns[0]);
     for (int i = 0; i < run->sample_count; i++) {
         const rs_trajectory_sample *s = &run->samples[i];
-        fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.9f,%.9f,%.9f,%.9f,%.5f,%.5f,%.5f,%.4f,%.4f,"
-                   "%.4f,%d\n", s->time,
-                distance_out(s->position[0], u), distance_out(s->position[1], u),
-                distance_out(s->position[2], u), s->roll * DEG, s->pitch * DEG, s->yaw * DEG,
-                s->orientation[0], s->orientation[1], s->orientation[2], s->orientation[3],
-                rs_to_output(s->velocity[0], RS_DIM_SPEED, u), rs_to_output(s->velocity[1], RS_DIM_SPEED, u),
-                rs_to_output(s->velocity[2], RS_DIM_SPEED, u), s->body_rates[0] * DEG,
-                s->body_rates[1] * DEG, s->body_rates[2] * DEG, s->impact ? 1 : 0);
+        /* The columns of "%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.9f,%.9f,%.9f,%.9f,%.5f,%.5f,%.5f,
+         * %.4f,%.4f,%.4f,%d\n", written by rs_format_fixed: the same characters, faster. */
+        const trajectory_cell cells[] = {
+            {s->time, 6},
+            {distance_out(s->position[0], u), 6},
+            {distance_out(s->position[1], u), 6},
+            {distance_out(s->position[2], u), 6},
+            {s->roll * DEG, 4},
+            {s->pitch * DEG, 4},
+            {s->yaw * DEG, 4},
+            {s->orientation[0], 9},
+            {s->orientation[1], 9},
+            {s->orientation[2], 9},
+            {s->orientation[3], 9},
+            {rs_to_output(s->velocity[0], RS_DIM_SPEED, u), 5},
+            {rs_to_output(s->velocity[1], RS_DIM_SPEED, u), 5},
+            {rs_to_output(s->velocity[2], RS_DIM_SPEED, u), 5},
+            {s->body_rates[0] * DEG, 4},
+            {s->body_rates[1] * DEG, 4},
+            {s->body_rates[2] * DEG, 4}};
+        enum { CELLS = sizeof cells / sizeof cells[0] };
+        char row[CELLS * RS_FIXED_MAX_CHARS + 4];
+        size_t length = 0;
+        for (int k = 0; k < CELLS; k++) {
+            length += (size_t)rs_format_fixed(row + length, cells[k].value, cells[k].decimals);
+            row[length++] = ',';
+        }
+        row[length++] = s->impact ? '1' : '0';
+        row[length++] = '\n';
+        fwrite(row, 1, length, f);
     }
     return rs_atomic_commit(&file, err, errlen);
 }
