@@ -199,7 +199,7 @@ static void impacts_in_contact(run_context *c, rs_body_state *s)
     const rs_vehicle *v = &c->sc->vehicle;
     const rs_ground *ground = &c->sc->ground;
     for (int i = 0; i < v->part_count; i++) {
-        if (!seq_part_active(c, i, clearance[i]) || clearance[i] > 0.0) continue;
+        if (clearance[i] > 0.0 || !seq_part_active(c, i, clearance[i])) continue;
         /* A piece the part was not touching: a tire sliding on the road meeting a curb face
          * is an impact there, not more of its sustained contact with the road. */
         for (int k = 0; k < ground->piece_count; k++) {
@@ -225,7 +225,7 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
     int count = 0;
     for (int i = 0; i < v->part_count; i++) {
         c->touching[i] = 0u;
-        if (!seq_part_active(c, i, clearance[i]) || clearance[i] > 0.0) continue;
+        if (clearance[i] > 0.0 || !seq_part_active(c, i, clearance[i])) continue;
         int n = part_contact_points(c, i, &pose, points + count, MAX_CONTACTS - count);
         for (int j = 0; j < n; j++) c->touching[i] |= 1u << points[count + j].piece;
         n = keep_deepest(points + count, n, MAX_POINTS_PER_PART);
@@ -246,7 +246,7 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
         add_contact_joint(c, s, &points[i]);
     }
     if (count > 0 && c->pulse_count > 0) c->run->impacts[c->pulses[0].impact].undisturbed = false;
-    dWorldStep(c->world, h);   /* the direct LCP: deterministic (QuickStep reorders at random) */
+    seq_world_step(c, h);   /* the direct LCP: deterministic (QuickStep reorders at random) */
     dJointGroupEmpty(c->contacts);
     rs_body_state before = *s;
     double t = s->time;

@@ -15,7 +15,7 @@ void seq_flight_step(run_context *c, const rs_body_state *s, double h, rs_body_s
                      double work[MAX_PULSES])
 {
     seq_set_state(c, s);
-    dWorldStep(c->world, h);
+    seq_world_step(c, h);
     seq_get_state(c, s->time + h, out);
     for (int i = 0; i < 3; i++) {
         out->position[i] = s->position[i] + s->velocity[i] * h;

@@ -345,7 +345,7 @@ bool seq_pulse_share(const impact_pulse *p, double from, double to, double *over
 }
 
 /* Adds the impacts' share of [t, t + h] to s; the energy each adds goes into work[]. */
-void seq_apply_pulses(const run_context *c, double t, double h, rs_body_state *s,
+void seq_apply_pulses(run_context *c, double t, double h, rs_body_state *s,
                       double work[MAX_PULSES])
 {
     for (int i = 0; i < c->pulse_count; i++) {

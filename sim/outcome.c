@@ -118,13 +118,14 @@ void seq_record_between(run_context *c, const rs_body_state *a, const rs_body_st
 /* Accumulated roll, quarter-turn segments and the peak roll rate, after each step. */
 void seq_track_roll(run_context *c, const rs_body_state *s)
 {
-    double R[9], l[3], t[3];
-    const double up[3] = {0, 0, 1};
+    double R[9], l[3];
     rs_quat_to_matrix(s->orientation, R);
+    double roll = 0.0;   /* one roll plane for the angle and the rate */
+    bool level_axis = seq_roll_angle_and_axis(R, &roll, l) == 0;
     double previous = wrap_angle(c->roll);
-    c->roll += wrap_angle(rs_roll_angle(R) - previous);
+    c->roll += wrap_angle(roll - previous);
     rs_outcome *o = &c->run->outcome;
-    if (seq_roll_plane(R, up, l, t) == 0 && c->tripped) {
+    if (level_axis && c->tripped) {
         double rate = fabs(rs_dot(s->angular_velocity, l));
         if (rate > o->peak_roll_rate) {
             o->peak_roll_rate = rate;

@@ -94,12 +94,22 @@ void seq_get_state(const run_context *c, double time, rs_body_state *s)
 
 void seq_set_state(run_context *c, const rs_body_state *s)
 {
+    if (c->body_state_valid && seq_same_motion(&c->body_state, s)) return;
+    c->body_state = *s;
+    c->body_state_valid = true;
     dQuaternion q = {s->orientation[0], s->orientation[1], s->orientation[2], s->orientation[3]};
     dBodySetPosition(c->body, s->position[0], s->position[1], s->position[2]);
     dBodySetQuaternion(c->body, q);
     dBodySetLinearVel(c->body, s->velocity[0], s->velocity[1], s->velocity[2]);
     dBodySetAngularVel(c->body, s->angular_velocity[0], s->angular_velocity[1],
                        s->angular_velocity[2]);
+}
+
+/* dWorldStep, after which the body holds ODE's state, not the one seq_set_state gave it. */
+void seq_world_step(run_context *c, double h)
+{
+    dWorldStep(c->world, h);
+    c->body_state_valid = false;
 }
 
 void seq_pose_of(const rs_body_state *s, rs_part_pose *pose)
@@ -118,14 +128,18 @@ static void world_angular_momentum(const run_context *c, const double R[9], cons
     rs_rotate(R, Lb, out);
 }
 
-double seq_mechanical_energy(const run_context *c, const rs_body_state *s)
+double seq_mechanical_energy(run_context *c, const rs_body_state *s)
 {
+    if (c->energy_valid && seq_same_motion(&c->energy_state, s)) return c->energy;
     double R[9], L[3];
     rs_quat_to_matrix(s->orientation, R);
     world_angular_momentum(c, R, s->angular_velocity, L);
     double m = c->sc->vehicle.mass;
-    return 0.5 * m * rs_dot(s->velocity, s->velocity) + 0.5 * rs_dot(s->angular_velocity, L) +
-           m * c->gravity * s->position[2];
+    c->energy = 0.5 * m * rs_dot(s->velocity, s->velocity) + 0.5 * rs_dot(s->angular_velocity, L) +
+                m * c->gravity * s->position[2];
+    c->energy_state = *s;
+    c->energy_valid = true;
+    return c->energy;
 }
 
 /* The roll plane of a pose on a ground of normal n: l = the vehicle's x axis in the ground plane,
@@ -142,11 +156,18 @@ int seq_roll_plane(const double R[9], const double n[3], double l[3], double t[3
 /* The roll angle about l from upright: z_v = cos(theta) n - sin(theta) t. */
 double rs_roll_angle(const double R[9])
 {
+    double l[3], roll;
+    return seq_roll_angle_and_axis(R, &roll, l) == 0 ? roll : 0.0;
+}
+
+int seq_roll_angle_and_axis(const double R[9], double *roll, double l[3])
+{
     const double up[3] = {0, 0, 1};
-    double l[3], t[3];
-    if (seq_roll_plane(R, up, l, t) != 0) return 0.0;
+    double t[3];
+    if (seq_roll_plane(R, up, l, t) != 0) return -1;
     const double z_axis[3] = {R[2], R[5], R[8]};
-    return atan2(-rs_dot(z_axis, t), rs_dot(z_axis, up));
+    *roll = atan2(-rs_dot(z_axis, t), rs_dot(z_axis, up));
+    return 0;
 }
 
 /* ---- the ODE world --------------------------------------------------------------------- */

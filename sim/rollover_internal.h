@@ -19,6 +19,7 @@
 
 #include <ode/ode.h>   /* the run's ODE world lives in run_context */
 #include <stdbool.h>
+#include <string.h>
 
 #include "sim/rollover.h"
 
@@ -71,6 +72,16 @@ typedef struct run_context {
     double clearance[RS_VEHICLE_MAX_PARTS];
     rs_body_state clearance_state;
     bool clearance_valid;
+    /* The mechanical energy at energy_state: the accounts ask for it two or three times a step,
+     * most often of a state whose energy was just computed (the end of one step, the start of
+     * the next). */
+    double energy;
+    rs_body_state energy_state;
+    bool energy_valid;
+    /* The state ODE's body was last given (seq_set_state), while no dWorldStep has moved it
+     * since: setting it again is skipped (dBodySetQuaternion normalises and makes R). */
+    rs_body_state body_state;
+    bool body_state_valid;
     /* The state when the vehicle last became slow: rest, once rest_hold confirms it. */
     rs_body_state settled;
     double settled_roll;
@@ -88,11 +99,25 @@ typedef struct contact_geometry {
 
 /* ---- sim/rollover.c: state, pose, energy, the ODE world ---------------------------------- */
 
+_Static_assert(sizeof(rs_body_state) == 14 * sizeof(double),
+               "rs_body_state is its time and then its motion, 13 doubles, unpadded");
+
+/* Whether a and b are the same motion (position, orientation, velocities) bit for bit; the time
+ * is not compared. */
+static inline bool seq_same_motion(const rs_body_state *a, const rs_body_state *b)
+{
+    return memcmp(a->position, b->position, 13 * sizeof(double)) == 0;
+}
+
 void seq_get_state(const run_context *c, double time, rs_body_state *s);
 void seq_set_state(run_context *c, const rs_body_state *s);
+void seq_world_step(run_context *c, double h);
 void seq_pose_of(const rs_body_state *s, rs_part_pose *pose);
-double seq_mechanical_energy(const run_context *c, const rs_body_state *s);
+double seq_mechanical_energy(run_context *c, const rs_body_state *s);
 int seq_roll_plane(const double R[9], const double n[3], double l[3], double t[3]);
+/* rs_roll_angle and the roll axis l it is measured about (the level ground's roll plane): 0; -1,
+ * neither set, when the nose points straight up or down. */
+int seq_roll_angle_and_axis(const double R[9], double *roll, double l[3]);
 void seq_set_mode(run_context *c, mode m);
 
 /* ---- sim/flight.c ------------------------------------------------------------------------ */
@@ -123,7 +148,7 @@ bool seq_over_duration(const rs_sim_settings *s);
 bool seq_try_impact(run_context *c, int part, rs_body_state *s, const rs_ground_contact *touch);
 bool seq_pulse_share(const impact_pulse *p, double from, double to, double *overlap,
                      double *displacement);
-void seq_apply_pulses(const run_context *c, double t, double h, rs_body_state *s,
+void seq_apply_pulses(run_context *c, double t, double h, rs_body_state *s,
                       double work[MAX_PULSES]);
 void seq_accept_pulses(run_context *c, const double work[MAX_PULSES], const rs_body_state *s);
 double seq_total_work(const run_context *c, const double work[MAX_PULSES]);

@@ -54,7 +54,7 @@ int seq_deepest_overlap(run_context *c, const rs_body_state *s, rs_ground_contac
     int found = -1;
     const rs_vehicle *v = &c->sc->vehicle;
     for (int i = 0; i < v->part_count; i++) {
-        if (!seq_part_active(c, i, clearance[i]) || clearance[i] > 0.0) continue;
+        if (clearance[i] > 0.0 || !seq_part_active(c, i, clearance[i])) continue;
         rs_ground_contact contact;
         if (!rs_ground_part_contact(&c->sc->ground, &v->parts[i], &pose, &contact)) continue;
         if (found < 0 || contact.depth > best->depth) {
