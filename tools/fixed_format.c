@@ -3,19 +3,25 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 static const uint64_t powers_of_ten[RS_FIXED_MAX_DECIMALS + 1] = {
     1u, 10u, 100u, 1000u, 10000u, 100000u, 1000000u, 10000000u, 100000000u, 1000000000u};
 
-/* |value| = mantissa 2^exponent exactly (mantissa < 2^53), so |value| 10^decimals is the integer
+/* |value| = mantissa 2^exponent exactly (mantissa < 2^53, from the IEEE 754 bits), so |value| 10^decimals is the integer
  * mantissa 10^decimals (< 2^83) shifted right by -exponent: the shifted-out bits are the exact
  * remainder that printf rounds on, half to even. */
 static uint64_t scaled_round_half_even(double magnitude, int decimals)
 {
-    int exponent;
-    double fraction = frexp(magnitude, &exponent);   /* magnitude = fraction 2^exponent */
-    uint64_t mantissa = (uint64_t)ldexp(fraction, 53);
-    exponent -= 53;
+    uint64_t bits;
+    memcpy(&bits, &magnitude, sizeof bits);
+    int biased = (int)(bits >> 52);   /* magnitude is positive: no sign bit */
+    uint64_t mantissa = bits & ((UINT64_C(1) << 52) - 1);
+    int exponent = -1074;   /* subnormal */
+    if (biased > 0) {
+        mantissa |= UINT64_C(1) << 52;
+        exponent = biased - 1075;
+    }
     unsigned __int128 scaled = (unsigned __int128)mantissa * powers_of_ten[decimals];
     if (exponent >= 0) return (uint64_t)(scaled << exponent);   /* an integer: nothing to round */
     int shift = -exponent;
