@@ -331,38 +331,37 @@ static void test_impossible_vehicles_are_refused(void **state)
     assert_refused(DEFAULT_SCENARIO, "vehicle.contact.roof.duration=1e300s", "duration");
 }
 
-static void test_inertia_against_the_triangle_inequality_is_refused(void **state)
+/* A J2114 scenario of the vehicle file `yaml` (written as `name` in dir) is refused, its message
+ * containing `expected`. */
+static void assert_vehicle_refused(temp_dir *dir, const char *name, const char *yaml,
+                                   const char *expected)
 {
-    temp_dir *dir = *state;
-    const char *vehicle = write_temp_file(dir, "thin.yaml",
-        "name: thin\nmass: 1000 kg\ninertia: {ixx: 100, iyy: 100, izz: 1000}\n"
-        "cg_height: 0.5 m\nparts:\n"
-        "  - {name: body, kind: body, shape: box, center: [0, 0, 0], half_extents: [2 m, 1 m,"
-        " 0.5 m]}\n");
+    const char *vehicle = write_temp_file(dir, name, yaml);
     char text[512];
     snprintf(text, sizeof text, "type: dolly\nvehicle: %s\nlaunch: {speed: 30 mph}\n", vehicle);
     char err[512] = "";
     rs_scenario *sc = scenario_from_text(text, NULL, 0, err, sizeof err);
     free(sc);
     assert_null(sc);
-    assert_contains(err, "triangle inequality");
+    assert_contains(err, expected);
+}
+
+static void test_inertia_against_the_triangle_inequality_is_refused(void **state)
+{
+    assert_vehicle_refused(*state, "thin.yaml",
+        "name: thin\nmass: 1000 kg\ninertia: {ixx: 100, iyy: 100, izz: 1000}\n"
+        "cg_height: 0.5 m\nparts:\n"
+        "  - {name: body, kind: body, shape: box, center: [0, 0, 0], half_extents: [2 m, 1 m,"
+        " 0.5 m]}\n", "triangle inequality");
 }
 
 static void test_a_cg_outside_every_part_is_refused(void **state)
 {
-    temp_dir *dir = *state;
-    const char *vehicle = write_temp_file(dir, "floating.yaml",
+    assert_vehicle_refused(*state, "floating.yaml",
         "name: floating\nmass: 1000 kg\ngyration: {roll: 0.6 m, pitch: 1.2 m, yaw: 1.2 m}\n"
         "cg_height: 0.5 m\nparts:\n"
         "  - {name: body, kind: body, shape: box, center: [0, 0, 3 m], half_extents: [2 m, 1 m,"
-        " 0.4 m]}\n");
-    char text[512];
-    snprintf(text, sizeof text, "type: dolly\nvehicle: %s\nlaunch: {speed: 30 mph}\n", vehicle);
-    char err[512] = "";
-    rs_scenario *sc = scenario_from_text(text, NULL, 0, err, sizeof err);
-    free(sc);
-    assert_null(sc);
-    assert_contains(err, "outside every part");
+        " 0.4 m]}\n", "outside every part");
 }
 
 static void test_a_ground_beyond_its_extent_is_refused(void **state)

@@ -63,18 +63,12 @@ static double roll_rate(const rs_body_state *s)
     return rs_dot(s->angular_velocity, l);
 }
 
-/* As sim/outcome.c's rest_orientation. */
+/* The rest orientation by the simulator's own rule (rs_rest_orientation_of). */
 static rs_rest_orientation rest_orientation(const rs_body_state *s, double roll)
 {
     double R[9];
     rs_quat_to_matrix(s->orientation, R);
-    double x_up = R[6];
-    if (x_up < -0.7) return RS_REST_NOSE;
-    if (x_up > 0.7) return RS_REST_TAIL;
-    double a = wrap_angle(roll);
-    if (fabs(a) <= 0.25 * M_PI) return RS_REST_WHEELS;
-    if (fabs(a) >= 0.75 * M_PI) return RS_REST_ROOF;
-    return a > 0.0 ? RS_REST_PASSENGER_SIDE : RS_REST_DRIVER_SIDE;
+    return rs_rest_orientation_of(R[6], roll);
 }
 
 void rs_peer_track_release(rs_peer_tracker *tracker, const rs_sim_settings *settings,
@@ -130,7 +124,7 @@ void rs_peer_track_finish(rs_peer_tracker *tracker, const rs_body_state *state, 
     o->rest = *state;
     o->rest_time = state->time;
     o->total_roll = tracker->roll;
-    o->quarter_turns = (int)lround(fabs(tracker->roll) / (0.5 * M_PI));
+    o->quarter_turns = rs_quarter_turns(tracker->roll);
     o->rest_orientation = rest_orientation(state, tracker->roll);
     const double *from = o->tripped ? tracker->trip_position : state->position;
     o->roll_distance = hypot(state->position[0] - from[0], state->position[1] - from[1]);
