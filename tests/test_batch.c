@@ -570,8 +570,8 @@ static void test_mpi_montecarlo_matches_single_process(void **state)
 }
 
 #ifdef ROLLSIM_MPIRUN
-/* `mpirun -np 2 rollsim ARGS --out OUT` stopped by SIGTERM (what mpirun sends every process on
- * Ctrl-C) once OUT.partial holds a row: the rows finished stay in OUT.partial, in order, OUT is
+/* `mpirun -np 2 rollsim ARGS --out OUT` stopped by SIGTERM to both ranks (what mpirun sends
+ * every process on Ctrl-C) once OUT.partial holds a row: the rows finished stay in OUT.partial, in order, OUT is
  * not there, and `--resume` under mpirun gives the bytes of one process's uninterrupted batch. */
 static void check_mpi_interrupt_and_resume(temp_dir *dir, const char *args, long rows)
 {
@@ -593,7 +593,7 @@ static void check_mpi_interrupt_and_resume(temp_dir *dir, const char *args, long
     }
     wait_for_a_row(mpirun, partial);
     int status;
-    assert_int_equal(kill(mpirun, SIGTERM), 0);
+    assert_int_equal(signal_children(mpirun, SIGTERM), 2);   /* the two ranks */
     assert_int_equal(waitpid(mpirun, &status, 0), mpirun);
     char *said = read_whole_file(log);
     assert_contains(said, "interrupted (SIGTERM)");
