@@ -252,6 +252,9 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
     double t = s->time;
     seq_get_state(c, t + h, s);
     double forces = contact_work(c, &before, s, h);
+    for (int i = 0; i < c->feedback_count; i++)
+        seq_book_contact_force(c, points[i].part, &before, points[i].normal, c->feedback[i].f1,
+                               c->feedback[i].t1, h);
     seq_apply_pulses(c, t, h, s, work);
     seq_set_state(c, s);
     return forces;

@@ -173,7 +173,8 @@ static void world_change(const rs_impact_record *rec, double dv[3])
 static impact_pulse make_pulse(const rs_impact_record *rec, int index, double start, double end,
                                double share, double support, bool closes)
 {
-    impact_pulse p = {.impact = index, .start = start, .end = end, .closes = closes};
+    impact_pulse p = {.impact = index, .start = start, .end = end, .closes = closes,
+                      .booked = start};
     double span = end - start, g_dt = rec->model.contact.gravity * rec->model.contact.duration;
     double dv[3], dw = rec->result.change.roll_rate;
     world_change(rec, dv);
@@ -197,7 +198,7 @@ static impact_pulse make_pulse(const rs_impact_record *rec, int index, double st
  *   inside the ground: 0.17 m for a wheel at 3 m/s);
  * - instant: the change at touchdown, the gravity impulse over dt;
  * - literal: all of it at touchdown. */
-static int impact_pulses(const run_context *c, rs_impact_record *rec, int index, rs_body_state *s,
+static int impact_pulses(run_context *c, rs_impact_record *rec, int index, rs_body_state *s,
                          impact_pulse pulses[3])
 {
     double dt = rec->model.contact.duration, t0 = s->time, t1 = t0 + dt;
@@ -246,11 +247,17 @@ static int impact_pulses(const run_context *c, rs_impact_record *rec, int index,
         break;
     }
     double g_dt = rec->model.contact.gravity * dt, dv[3], dw = rec->result.change.roll_rate;
+    double impulse[3], spin[3];
     world_change(rec, dv);
     for (int k = 0; k < 3; k++) {
-        s->velocity[k] += at_once * dv[k] + gravity_at_once * g_dt * rec->normal[k];
+        double dv_k = at_once * dv[k] + gravity_at_once * g_dt * rec->normal[k];
+        s->velocity[k] += dv_k;
         s->angular_velocity[k] += at_once * dw * rec->roll_axis[k];
+        impulse[k] = c->sc->vehicle.mass * dv_k;
+        spin[k] = at_once * dw * rec->roll_axis[k];
     }
+    if (at_once > 0.0 || gravity_at_once > 0.0)
+        seq_book_ground_impulse(c, RS_GROUND_IMPACTS, rec->part, s, impulse, rec->normal, spin);
     return count;
 }
 
@@ -369,6 +376,7 @@ void seq_apply_pulses(run_context *c, double t, double h, rs_body_state *s,
 /* Books the pulses' work of an accepted step against their impacts, and drops finished ones. */
 void seq_accept_pulses(run_context *c, const double work[MAX_PULSES], const rs_body_state *s)
 {
+    seq_book_pulses(c, s);
     int kept = 0;
     for (int i = 0; i < c->pulse_count; i++) {
         rs_impact_record *rec = &c->run->impacts[c->pulses[i].impact];
@@ -448,10 +456,16 @@ static bool arrest_impact(run_context *c, rs_body_state *s, int impact, int part
     double effect = rs_dot(dv, normal) + rs_dot(spin, normal);
     if (!(effect > -speed)) return false;
     double f = -speed / effect, before = seq_mechanical_energy(c, s);
+    seq_book_pulses(c, s);   /* what came before, at the rates before the arrest scales them */
+    double impulse[3], turned[3];
     for (int k = 0; k < 3; k++) {
         s->velocity[k] += f * dv[k];
         s->angular_velocity[k] += f * dw[k];
+        impulse[k] = c->sc->vehicle.mass * f * dv[k];
+        turned[k] = f * dw[k];
     }
+    seq_book_ground_impulse(c, RS_GROUND_IMPACTS, c->run->impacts[impact].part, s, impulse,
+                            c->run->impacts[impact].normal, turned);
     for (int i = 0; i < c->pulse_count; i++) {
         impact_pulse *p = &c->pulses[i];
         if (p->impact != impact) continue;

@@ -83,6 +83,21 @@ const char *rs_run_end_name(rs_run_end end);
 
 #define RS_MAX_SEGMENTS 64
 
+/* The ground's impulse on the vehicle over a run from one source and one kind of part
+ * (docs/sequence.md, "Where the deceleration comes from"). */
+typedef enum rs_ground_source {
+    RS_GROUND_IMPACTS,    /* the impact model's impulses */
+    RS_GROUND_JOINING,    /* sustained contact while an impact is in progress (settings.joining) */
+    RS_GROUND_CONTACT,    /* sustained contact otherwise */
+    RS_GROUND_SOURCE_COUNT
+} rs_ground_source;
+
+typedef struct rs_ground_budget {
+    double normal;      /* N s along the ground normal: the weight carried, the bounces */
+    double braking;     /* N s in the horizontal plane against the CG's horizontal velocity */
+    double roll_rate;   /* rad/s: roll rate added in the rollover's direction (< 0: braked) */
+} rs_ground_budget;
+
 typedef struct rs_outcome {
     rs_run_end end;
     int quarter_turns;
@@ -117,6 +132,10 @@ typedef struct rs_outcome {
                                       * with no impact on any geometry, left to sustained contact
                                       * (an inelastic collision with sliding friction) */
     double contact_touchdown_speed;  /* m/s: the fastest closing of those */
+    /* By source and part kind; their vector sum, world, N s: with gravity's -m g T it is the
+     * change of momentum from release to the end (tests/test_ground_budget.c). */
+    rs_ground_budget ground_budget[RS_GROUND_SOURCE_COUNT][RS_PART_KIND_COUNT];
+    double ground_impulse[3];
     int steps;
     uint64_t state_hash;
     rs_body_state release, rest;

@@ -36,6 +36,7 @@ typedef struct impact_pulse {
     double acceleration[3];     /* world */
     double angular[3];          /* world */
     bool closes;                /* the impact's last: it ends at t0 + dt */
+    double booked;              /* s: its impulse is in the ground budget up to here */
 } impact_pulse;
 
 #define MAX_PULSES 16
@@ -168,5 +169,20 @@ void seq_record_between(run_context *c, const rs_body_state *a, const rs_body_st
 void seq_track_roll(run_context *c, const rs_body_state *s);
 void seq_mark_trip(run_context *c, const rs_body_state *s, bool impact);
 void seq_finish_outcome(run_context *c, const rs_body_state *s, rs_run_end end);
+
+/* ---- sim/ground_budget.c: where the ground's impulse went --------------------------------- */
+
+/* Books an impulse (world, N s) the ground gave `part` at state s along `normal`, and the
+ * angular velocity it added (world, rad/s). */
+void seq_book_ground_impulse(run_context *c, rs_ground_source source, int part,
+                             const rs_body_state *s, const double impulse[3],
+                             const double normal[3], const double spin[3]);
+/* Books what the impacts in progress gave up to s->time and has not been booked yet. */
+void seq_book_pulses(run_context *c, const rs_body_state *s);
+/* Books a contact joint's force and torque on the body over a step of h: joining while an impact
+ * is in progress, sustained contact otherwise. */
+void seq_book_contact_force(run_context *c, int part, const rs_body_state *s,
+                            const double normal[3], const double force[3],
+                            const double torque[3], double h);
 
 #endif

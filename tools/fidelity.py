@@ -76,7 +76,9 @@ def metrics(run, speed):
            "decel_travel": speed ** 2 / (2 * G * s["travel_distance_m"]) if s["travel_distance_m"] > 0 else 0,
            "decel_time": s["average_deceleration_g"], "peak_rate": s["peak_roll_rate_degps"],
            "max_pen": s["max_penetration_m"], "rest_pen": s["rest_penetration_m"],
+           "max_pen_part": s["max_penetration_part"], "rest_pen_part": s["rest_penetration_part"],
            "impacts": s["impact_count"], "duration": s["duration_s"],
+           "budget": s["ground_budget"],
            "contact_touchdowns": s["contact_touchdowns"],
            "contact_touchdown_speed": s["contact_touchdown_speed_mps"]}
     # impacts that add ground speed or energy, and net dVz beyond the model's
@@ -108,6 +110,27 @@ def metrics(run, speed):
     trip = s["trip_time_s"]
     out["max_z"] = max((z for t, z, v in traj if t >= trip), default=0.0)
     return out
+
+
+def budget_line(runs):
+    """Where the ground's push went over these runs (summary.json ground_budget): by source and
+    kind of part, its share of the normal impulse, the ratio of the braking to the normal impulse
+    (the friction it decelerated with), and the roll rate it added per run in the rollover's
+    direction (negative: braked)."""
+    normal, braking, roll = {}, {}, {}
+    for r in runs:
+        for source, kinds in r.get("budget", {}).items():
+            if not isinstance(kinds, dict):
+                continue
+            for kind, b in kinds.items():
+                key = f"{source} {kind}"
+                normal[key] = normal.get(key, 0.0) + b["normal_impulse_ns"]
+                braking[key] = braking.get(key, 0.0) + b["braking_impulse_ns"]
+                roll[key] = roll.get(key, 0.0) + b["roll_rate_added_degps"]
+    total = sum(normal.values()) or 1.0
+    n = max(len(runs), 1)
+    return "; ".join(f"{k} {100 * normal[k] / total:.0f}% at {braking[k] / normal[k] if normal[k] else 0:.2f}, "
+                     f"roll {roll[k] / n:+.0f}" for k in sorted(normal, key=lambda k: -normal[k]))
 
 
 def parse_speeds(text):
@@ -203,6 +226,8 @@ def main():
               f"pen>5cm {sum(1 for r in everything if 'error' not in r and r['max_pen'] > 0.05)}  "
               f"restpen>2cm {sum(1 for r in everything if 'error' not in r and r['rest_pen'] > 0.02)}  "
               f"lag>0.3 {sum(1 for r in everything if 'error' not in r and r['rest_lag'] > 0.3)}  runs {len(everything)}")
+        print(f"{'ALL':40s} ground budget (share of the normal impulse at braking/normal; roll added per "
+              f"run, deg/s): {budget_line([r for r in everything if 'error' not in r])}")
         report["ALL"] = {"summary": t, "runs": []}
     if a.json:
         with open(a.json, "w") as f:

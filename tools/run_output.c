@@ -207,6 +207,52 @@ const char *rs_summary_title(const cJSON *summary, char *out, size_t size)
                     overrides, count > 0 ? count : 0);
 }
 
+static const char *const k_ground_source_names[RS_GROUND_SOURCE_COUNT] = {"impacts", "joining",
+                                                                          "contact"};
+
+/* The ground budget as a reconstructionist reads it: the share of the weight over the run (m g
+ * from release to the end) each source and kind of part carried, the speed it took, and the roll
+ * rate it added in the rollover's direction (negative: it braked the roll). */
+static void print_ground_budget(FILE *out, const rs_scenario *sc, const rs_outcome *o,
+                                rs_unit_system u)
+{
+    double weight_impulse = sc->vehicle.mass * RS_STANDARD_GRAVITY * o->rest_time;
+    if (!(weight_impulse > 0.0)) return;
+    fprintf(out, "  the ground's impulse by source and part: weight carried, speed taken, roll "
+                 "rate added (< 0: braked)\n");
+    for (int src = 0; src < RS_GROUND_SOURCE_COUNT; src++)
+        for (int kind = 0; kind < RS_PART_KIND_COUNT; kind++) {
+            const rs_ground_budget *b = &o->ground_budget[src][kind];
+            if (b->normal == 0.0 && b->braking == 0.0 && b->roll_rate == 0.0) continue;
+            fprintf(out, "    %-8s %-11s %5.1f %%  %7.2f %s  %+7.0f deg/s\n",
+                    k_ground_source_names[src], rs_part_kind_name((rs_part_kind)kind),
+                    100.0 * b->normal / weight_impulse,
+                    rs_to_output(b->braking / sc->vehicle.mass, RS_DIM_SPEED, u),
+                    rs_output_unit(RS_DIM_SPEED, u), b->roll_rate * 180.0 / M_PI);
+        }
+}
+
+/* The ground budget (docs/sequence.md, "Where the deceleration comes from"): by source, each
+ * kind of part the ground pushed on, in SI; the kinds it never touched are left out. */
+static cJSON *ground_budget_json(const rs_outcome *o)
+{
+    cJSON *j = cJSON_CreateObject();
+    for (int src = 0; src < RS_GROUND_SOURCE_COUNT; src++) {
+        cJSON *by_kind = cJSON_AddObjectToObject(j, k_ground_source_names[src]);
+        for (int kind = 0; kind < RS_PART_KIND_COUNT; kind++) {
+            const rs_ground_budget *b = &o->ground_budget[src][kind];
+            if (b->normal == 0.0 && b->braking == 0.0 && b->roll_rate == 0.0) continue;
+            cJSON *k = cJSON_AddObjectToObject(by_kind, rs_part_kind_name((rs_part_kind)kind));
+            cJSON_AddNumberToObject(k, "normal_impulse_ns", b->normal);
+            cJSON_AddNumberToObject(k, "braking_impulse_ns", b->braking);
+            cJSON_AddNumberToObject(k, "roll_rate_added_degps", b->roll_rate * 180.0 / M_PI);
+        }
+    }
+    cJSON *total = cJSON_AddArrayToObject(j, "impulse_ns");
+    for (int k = 0; k < 3; k++) cJSON_AddItemToArray(total, cJSON_CreateNumber(o->ground_impulse[k]));
+    return j;
+}
+
 cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *const *overrides,
                        int override_count)
 {
@@ -266,6 +312,7 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
                                 ? sc->vehicle.parts[o->rest_penetration_part].name : "");
     cJSON_AddNumberToObject(j, "contact_touchdowns", o->contact_touchdowns);
     cJSON_AddNumberToObject(j, "contact_touchdown_speed_mps", o->contact_touchdown_speed);
+    cJSON_AddItemToObject(j, "ground_budget", ground_budget_json(o));
     cJSON_AddNumberToObject(j, "steps", o->steps);
     cJSON_AddItemToObject(j, "settings", settings_json(sc));
     char hash[17];
@@ -395,6 +442,7 @@ void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, co
     print_segment_decelerations(out, o);
     fprintf(out, "  peak roll rate %.0f deg/s at %.3f s; %d impact%s\n", o->peak_roll_rate * DEG,
             o->peak_roll_rate_time, run->impact_count, run->impact_count == 1 ? "" : "s");
+    print_ground_budget(out, sc, o, u);
     char a[48], b[48], c[48], d[48];
     fprintf(out, "  energy: initial %s = final %s + impacts %s + sustained contact %s",
             rs_format_quantity(a, sizeof a, o->energy_initial, RS_DIM_ENERGY, u, 0),
