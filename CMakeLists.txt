@@ -72,6 +72,10 @@ file(GLOB ROLLSIM_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/sim/base/*.c ${CMAKE_SOURCE_DIR}/vehicle/*.c ${CMAKE_SOURCE_DIR}/ground/*.c
   ${CMAKE_SOURCE_DIR}/sim/*.c)
 add_library(rollsim_core STATIC ${ROLLSIM_LIB_SOURCES})
+# The free-body step reproduces ODE's rounding, which a fused multiply-add (-march with FMA, or
+# -std=gnu17's default contraction) would change: sim/free_body.h.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/sim/free_body.c PROPERTIES COMPILE_OPTIONS
+  -ffp-contract=off)
 target_include_directories(rollsim_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(rollsim_core PUBLIC _DEFAULT_SOURCE
   ROLLSIM_VERSION="${PROJECT_VERSION}")

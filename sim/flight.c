@@ -1,22 +1,22 @@
-/* Flight: between contacts the vehicle is a free rigid body. ODE turns it (gyroscopic term on, no
- * gravity in the ODE world) while the CG follows the exact parabola, so translation never drifts;
+/* Flight: between contacts the vehicle is a free rigid body. It turns as ODE's dWorldStep would
+ * turn it (gyroscopic term on), by rollsim's copy of that arithmetic (sim/free_body.h), while the
+ * CG follows the exact parabola, so translation never drifts;
  * impacts in progress add their share of the step (sim/impact_sequence.c). The step grows where no
  * point of the vehicle can reach the ground in it, and a step that ends overlapping is bisected
  * to its touchdown (sim/touchdown.c), which is then resolved. */
 #include "sim/rollover_internal.h"
 
-#include <ode/ode.h>
-
 #include "sim/base/vec3.h"
 
-/* One flight step from s: ODE turns the body, the CG moves on its exact parabola, impacts in
- * progress add their share. */
+/* One flight step from s: the body turns as ODE would turn it (sim/free_body.h: dWorldStep's
+ * arithmetic, bit for bit, without its cost), the CG moves on its exact parabola, impacts in
+ * progress add their share. ODE's body is left as it is: a contact step sets it first. */
 void seq_flight_step(run_context *c, const rs_body_state *s, double h, rs_body_state *out,
                      double work[MAX_PULSES])
 {
-    seq_set_state(c, s);
-    seq_world_step(c, h);
-    seq_get_state(c, s->time + h, out);
+    out->time = s->time + h;
+    rs_free_body_turn(&c->free_body, s->orientation, s->angular_velocity, h, out->orientation,
+                      out->angular_velocity);
     for (int i = 0; i < 3; i++) {
         out->position[i] = s->position[i] + s->velocity[i] * h;
         out->velocity[i] = s->velocity[i];
@@ -24,7 +24,6 @@ void seq_flight_step(run_context *c, const rs_body_state *s, double h, rs_body_s
     out->position[2] -= 0.5 * c->gravity * h * h;
     out->velocity[2] -= c->gravity * h;
     seq_apply_pulses(c, s->time, h, out, work);
-    seq_set_state(c, out);
 }
 
 /* The least time in which any point of the vehicle could reach ground piece k from s, over a

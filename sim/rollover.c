@@ -1,8 +1,9 @@
 /* The rollover sequence: launch -> flight -> touchdown -> impulse -> flight -> ... -> rest.
  *
  * Two modes alternate:
- * - Flight: ODE integrates the rotation (gyroscopic term on, no gravity in the ODE world) while
- *   the CG follows the exact parabola, so translation never drifts. After every step the parts'
+ * - Flight: the rotation is integrated as ODE's dWorldStep integrates a free body (gyroscopic
+ *   term on), bit for bit, by sim/free_body.c rather than ODE, while the CG follows the exact
+ *   parabola, so translation never drifts. After every step the parts'
  *   clearance to the ground is checked; the first overlap is bracketed by bisection in time to
  *   settings.touchdown_tolerance.
  * - Sustained contact: ODE steps the body with gravity and contact joints (Coulomb friction) for
@@ -190,6 +191,7 @@ static int create_world(run_context *c)
     dMassSetParameters(&mass, v->mass, 0, 0, 0, v->inertia[0][0], v->inertia[1][1],
                        v->inertia[2][2], v->inertia[0][1], v->inertia[0][2], v->inertia[1][2]);
     dBodySetMass(c->body, &mass);
+    rs_free_body_init(&c->free_body, &mass);
     dBodySetGyroscopicMode(c->body, 1);
     /* The orientation turned by the exact rotation of the step's angular velocity: ODE's
      * default first-order update turns by 2 atan(|w| h / 2), short by (|w| h)^2 / 12 (0.06 % at

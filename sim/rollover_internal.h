@@ -21,6 +21,7 @@
 #include <stdbool.h>
 #include <string.h>
 
+#include "sim/free_body.h"
 #include "sim/rollover.h"
 
 #define MAX_OUTLINE 2 * RS_CYLINDER_RIM_POINTS + RS_HULL_MAX_VERTICES
@@ -50,6 +51,7 @@ typedef struct run_context {
     dBodyID body;
     dJointGroupID contacts;
     dThreadingImplementationID threading;
+    rs_free_body free_body;                /* ODE's body, turned without ODE in flight */
     double gravity;
     double inertia[9];                     /* vehicle frame, row-major */
     mode mode;

@@ -1,0 +1,32 @@
+/* A free rigid body turned over one step exactly as ODE's dWorldStep turns it (ODE 0.16.2,
+ * double precision), for a body with no joints, no torque, gyroscopic mode on and finite rotation
+ * with no axis: the orientation and angular velocity come out the same to the last bit.
+ *
+ * In flight the vehicle is such a body, and dWorldStep spends most of its time on what a
+ * jointless body does not need (islands, memory arenas, the threading calls): this step is the
+ * arithmetic of dWorldStep's path for it and nothing else. The operations and their order are
+ * ODE's; where ODE exports the function (dNormalize4, dRfromQ, dQMultiply0, dInvertPDMatrix and
+ * the inline matrix products of <ode/odemath.h>) it is called, so that it cannot drift from
+ * ODE's. tests/test_free_body.c compares the two bit for bit. */
+#ifndef ROLLSIM_SIM_FREE_BODY_H
+#define ROLLSIM_SIM_FREE_BODY_H
+
+#include <ode/ode.h>
+
+/* The body's inertia as ODE holds it: body frame, ODE's padded 3x4 layout. */
+typedef struct rs_free_body {
+    dMatrix3 inertia;           /* dMass.I, kg m^2 */
+    dMatrix3 inverse_inertia;   /* as dBodySetMass inverts it */
+} rs_free_body;
+
+/* The body of this mass (the dMass given to dBodySetMass). */
+void rs_free_body_init(rs_free_body *body, const dMass *mass);
+
+/* One step of h seconds from orientation (a quaternion w, x, y, z; normalised first, as
+ * dBodySetQuaternion does) and angular velocity (world frame, rad/s). The outputs may be the
+ * inputs. */
+void rs_free_body_turn(const rs_free_body *body, const double orientation[4],
+                       const double angular_velocity[3], double h, double orientation_out[4],
+                       double angular_velocity_out[3]);
+
+#endif
