@@ -108,6 +108,5 @@ int seq_bisect_touchdown(run_context *c, rs_body_state *a, rs_body_state *b, int
         }
     }
     for (int i = 0; i < c->pulse_count; i++) work[i] = a_work[i];
-    seq_set_state(c, a);
     return part;
 }

@@ -530,9 +530,9 @@ static void recording_error(const rs_run *run, double centre, double h, const rs
         memcpy(previous, v, sizeof previous);
         last = s;
     }
-    /* Angles lag so in flight as well (ODE turns the body by the step's end angular velocity,
-     * which precession changes), with steps of up to 4 flight steps; positions do not (the CG
-     * follows its exact parabola). */
+    /* Angles lag so in flight as well (the flight step, ODE's arithmetic, turns the body by the
+     * step's end angular velocity, which precession changes), with steps of up to 4 flight
+     * steps; positions do not (the CG follows its exact parabola). */
     const double lag_step[3] = {h_c, h_c, fmax(h_c, 4.0 * set->flight_step)};
     for (int c = 0; c < 3; c++) error[c] = resolution[c] + lag_step[c] * sum[c] / (4.0 * h);
     for (int end = -1; end <= 1; end += 2) {

@@ -164,6 +164,7 @@ static void compare_body(const char *what, const dMass *mass, uint64_t seed)
 static void random_inertia(uint64_t *seed, double I[3][3])
 {
     double a = uniform(seed, 100.0, 6000.0), b = uniform(seed, 100.0, 6000.0);
+    /* c strictly inside (|a - b|, a + b), kept 1 % of the span from either end. */
     double c = uniform(seed, fabs(a - b), a + b) * 0.98 + 0.01 * (fabs(a - b) + a + b);
     double q[4], R[9];
     random_orientation(seed, q);
@@ -199,8 +200,9 @@ static void test_shipped_vehicles_match_ode(void **state)
         char path[512], err[512] = "";
         snprintf(path, sizeof path, "%s%s", VEHICLES, e->d_name);
         rs_vehicle v;
-        if (rs_vehicle_load(path, &v, err, sizeof err) != 0) print_error("%s: %s\n", path, err);
-        assert_int_equal(rs_vehicle_load(path, &v, err, sizeof err), 0);
+        int status = rs_vehicle_load(path, &v, err, sizeof err);
+        if (status != 0) print_error("%s: %s\n", path, err);
+        assert_int_equal(status, 0);
         dMass mass;
         mass_of(v.mass, v.inertia, &mass);
         compare_body(e->d_name, &mass, seed + (uint64_t)count);
