@@ -9,12 +9,13 @@
 
 #include "sim/base/vec3.h"
 
-#define MAX_POINTS_PER_PART 3
+#define MAX_POINTS_PER_PART CONE_POINTS
 
 typedef struct contact_point {
     double position[3], normal[3], depth;
     double friction, rolling[3];   /* rolling: a wheel's rolling direction, or zero */
     int part, piece;
+    int slot;                      /* its place among its part's points kept, 0.. */
 } contact_point;
 
 /* A wheel's lowest point on each rim against a plane, analytically (sampled rims miss it). */
@@ -211,6 +212,98 @@ static void impacts_in_contact(run_context *c, rs_body_state *s)
     }
 }
 
+/* A contact point's velocity along the ground in state s. */
+static double point_slip(const rs_body_state *s, const contact_point *cp)
+{
+    double arm[3], spin[3], slip[3];
+    rs_sub(cp->position, s->position, arm);
+    rs_cross(s->angular_velocity, arm, spin);
+    rs_scale_add(s->velocity, 1.0, spin, slip);
+    rs_scale_add(slip, -rs_dot(slip, cp->normal), cp->normal, slip);
+    return rs_norm(slip);
+}
+
+/* A contact's friction against Coulomb's, |F_t| / (mu N), from the step's feedback: it must be
+ * 1 where the point slides and at most 1 where it holds. 1 where there is nothing to hold to it
+ * (no friction or no push, a free-rolling wheel) or where it holds within its bound. */
+static double coulomb_ratio(const dJointFeedback *f, const contact_point *cp,
+                            const rs_body_state *after)
+{
+    double fn = rs_dot(f->f1, cp->normal), ft[3];
+    if (!(cp->friction > 0.0) || !(fn > 0.0) || rs_norm(cp->rolling) > 0.0) return 1.0;
+    rs_scale_add(f->f1, -fn, cp->normal, ft);
+    double ratio = rs_norm(ft) / (cp->friction * fn);
+    if (ratio <= 1.0 && point_slip(after, cp) <= SLIDING_SPEED) return 1.0;
+    return ratio;
+}
+
+/* ODE's LCP bounds a friction row by mu times the normal force its contact had when the row
+ * entered the pivoting (lcp.cpp takes the rows with a findex last and fixes their bounds then);
+ * as the friction rows come in the normal forces move on (load transfer), and the friction ends
+ * up shared about equally among the sliding points whatever their load: a vehicle sliding
+ * sideways on its locked wheels has its trailing tires at 1.4-1.8 times mu N and its leading
+ * ones at 0.54 (the total right, at 0.69). With settings.friction_cone: coulomb the step is
+ * solved again from the same state, each sliding point's coefficient scaled by mu N / |F_t| of
+ * the last solution, until every sliding point is within CONE_TOLERANCE of mu N or CONE_PASSES
+ * solutions have been made; with ode (the default), once. */
+/* The largest |F_t| / (mu N) of the step's contacts that carry at least 1 % of the weight,
+ * sliding or past their bound (summary.json friction_cone_max_ratio). */
+static void note_friction_past_the_cone(run_context *c, const rs_body_state *s, double h,
+                                        const contact_point *points)
+{
+    rs_body_state after;
+    seq_get_state(c, s->time + h, &after);
+    double least = 0.01 * c->sc->vehicle.mass * c->gravity;
+    for (int i = 0; i < c->feedback_count; i++) {
+        if (!(rs_dot(c->feedback[i].f1, points[i].normal) >= least)) continue;
+        double ratio = coulomb_ratio(&c->feedback[i], &points[i], &after);
+        c->run->outcome.friction_cone_max_ratio =
+            fmax(c->run->outcome.friction_cone_max_ratio, ratio);
+    }
+}
+
+#define CONE_PASSES 6
+#define CONE_TOLERANCE 0.02
+#define CONE_MAX_SCALE 4.0
+
+static void solve_within_the_cones(run_context *c, const rs_body_state *s, double h,
+                                   const contact_point *points, int count)
+{
+    double scale[MAX_CONTACTS];
+    bool coulomb = c->set->friction_cone == RS_CONE_COULOMB;
+    for (int i = 0; i < count; i++)
+        scale[i] = coulomb ? c->cone_scale[points[i].part][points[i].slot] : 1.0;
+    int passes = coulomb ? CONE_PASSES : 1;
+    for (int pass = 1;; pass++) {
+        seq_set_state(c, s);
+        c->feedback_count = 0;
+        for (int i = 0; i < count; i++) {
+            contact_point cp = points[i];
+            cp.friction *= scale[i];
+            add_contact_joint(c, s, &cp);
+        }
+        seq_world_step(c, h);   /* the direct LCP: deterministic (QuickStep reorders at random) */
+        dJointGroupEmpty(c->contacts);
+        if (pass >= passes) break;
+        rs_body_state after;
+        seq_get_state(c, s->time + h, &after);
+        bool within = true;
+        for (int i = 0; i < c->feedback_count; i++) {
+            double ratio = coulomb_ratio(&c->feedback[i], &points[i], &after);
+            if (fabs(ratio - 1.0) <= CONE_TOLERANCE) continue;
+            /* A point that came in with no normal force had a bound of 0 whatever its
+             * coefficient: the steps are bounded so that one such point cannot run away. */
+            scale[i] = fmax(1.0 / CONE_MAX_SCALE,
+                            fmin(CONE_MAX_SCALE, scale[i] / fmax(ratio, 1.0 / CONE_MAX_SCALE)));
+            within = false;
+        }
+        if (within) break;
+    }
+    for (int i = 0; coulomb && i < count; i++)
+        c->cone_scale[points[i].part][points[i].slot] = scale[i];
+    note_friction_past_the_cone(c, s, h, points);
+}
+
 /* One step of sustained contact from s; returns the work its contact forces did. */
 static double contact_step(run_context *c, rs_body_state *s, double h, double work[MAX_PULSES])
 {
@@ -223,12 +316,18 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
     contact_point points[MAX_CONTACTS];
     const rs_vehicle *v = &c->sc->vehicle;
     int count = 0;
+    bool was_touching[RS_VEHICLE_MAX_PARTS];
     for (int i = 0; i < v->part_count; i++) {
+        was_touching[i] = c->touching[i] != 0u;
         c->touching[i] = 0u;
         if (clearance[i] > 0.0 || !seq_part_active(c, i, clearance[i])) continue;
         int n = part_contact_points(c, i, &pose, points + count, MAX_CONTACTS - count);
         for (int j = 0; j < n; j++) c->touching[i] |= 1u << points[count + j].piece;
         n = keep_deepest(points + count, n, MAX_POINTS_PER_PART);
+        for (int j = 0; j < n; j++) points[count + j].slot = j;
+        /* A part newly in contact starts its points' friction at its coefficient. */
+        if (!was_touching[i])
+            for (int j = 0; j < CONE_POINTS; j++) c->cone_scale[i][j] = 1.0;
         count += n;
     }
     /* Parts joining an impact in progress (not absorbed into its region) get the ground's normal
@@ -243,11 +342,9 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
             points[i].friction = 0.0;
             memset(points[i].rolling, 0, sizeof points[i].rolling);
         }
-        add_contact_joint(c, s, &points[i]);
     }
     if (count > 0 && c->pulse_count > 0) c->run->impacts[c->pulses[0].impact].undisturbed = false;
-    seq_world_step(c, h);   /* the direct LCP: deterministic (QuickStep reorders at random) */
-    dJointGroupEmpty(c->contacts);
+    solve_within_the_cones(c, s, h, points, count);
     rs_body_state before = *s;
     double t = s->time;
     seq_get_state(c, t + h, s);

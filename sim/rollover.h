@@ -135,6 +135,9 @@ typedef struct rs_outcome {
     /* By source and part kind; their vector sum, world, N s: with gravity's -m g T it is the
      * change of momentum from release to the end (tests/test_ground_budget.c). */
     rs_ground_budget ground_budget[RS_GROUND_SOURCE_COUNT][RS_PART_KIND_COUNT];
+    double friction_cone_max_ratio;  /* the largest |F_t| / (mu N) of a sliding contact point (or
+                                      * one past its bound) carrying 1 % of the weight or more;
+                                      * Coulomb's law is 1 (settings.friction_cone) */
     double ground_impulse[3];
     int steps;
     uint64_t state_hash;

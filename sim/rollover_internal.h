@@ -41,6 +41,7 @@ typedef struct impact_pulse {
 } impact_pulse;
 
 #define MAX_PULSES 16
+#define CONE_POINTS 3   /* contact points a part keeps in sustained contact (sim/contact.c) */
 
 _Static_assert(RS_GROUND_MAX_PIECES <= 32, "a part's touched pieces fit an unsigned mask");
 
@@ -60,6 +61,10 @@ typedef struct run_context {
     int pulse_count;
     dJointFeedback feedback[MAX_CONTACTS];   /* the contact joints' forces in the last step */
     int feedback_count;
+    /* settings.friction_cone: coulomb: each contact point's scale of its coefficient in the
+     * last contact step (sim/contact.c), by part and the point's place among the part's; the
+     * next step starts from it, since the load on the points changes little in a step. */
+    double cone_scale[RS_VEHICLE_MAX_PARTS][CONE_POINTS];
     unsigned touching[RS_VEHICLE_MAX_PARTS];   /* bit k: in sustained contact with piece k at the
                                                 * last step */
     double roll;                           /* accumulated roll, rad */

@@ -155,6 +155,9 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
     static const char *const slows[] = {"contact", "collision", NULL};
     s->slow_touchdown = (rs_slow_touchdown)rs_config_choice(rd, map, "slow_touchdown", slows,
                                                             d.slow_touchdown, false);
+    static const char *const cones[] = {"ode", "coulomb", NULL};
+    s->friction_cone = (rs_friction_cone)rs_config_choice(rd, map, "friction_cone", cones,
+                                                          d.friction_cone, false);
     s->free_rolling_wheels = rs_config_bool(rd, map, "free_rolling_wheels", d.free_rolling_wheels);
     s->rolling_resistance = rs_config_quantity_in(rd, map, "rolling_resistance", RS_DIM_NONE,
                                                   d.rolling_resistance, false, 0.0, 1.0);

@@ -61,6 +61,9 @@ typedef enum rs_bottoming { RS_BOTTOMING_END = 0, RS_BOTTOMING_ARREST } rs_botto
  * touch: with its duration and weight impulse when that is an impact there, else as a collision
  * of no duration, the weight left to the sustained contact that follows (collision). */
 typedef enum rs_slow_touchdown { RS_SLOW_CONTACT = 0, RS_SLOW_COLLISION } rs_slow_touchdown;
+/* How sustained contact shares friction among its sliding points: as ODE's LCP leaves it (about
+ * equally, whatever each point's load), or each at Coulomb's mu N (re-solved; sim/contact.c). */
+typedef enum rs_friction_cone { RS_CONE_ODE = 0, RS_CONE_COULOMB } rs_friction_cone;
 
 typedef enum rs_point_rule { RS_POINT_DEEPEST = 0, RS_POINT_MIDDLE, RS_POINT_PRESSURE } rs_point_rule;
 
@@ -86,6 +89,7 @@ typedef struct rs_sim_settings {
     rs_joining joining;              /* what a part touching during an impact gets */
     rs_bottoming bottoming;          /* what an impact does when its region bottoms out */
     rs_slow_touchdown slow_touchdown; /* a closing touchdown with no representative impact */
+    rs_friction_cone friction_cone;  /* how sliding points' friction is held to mu N */
     bool free_rolling_wheels;        /* wheels roll freely (else locked: they slide any way) */
     double rolling_resistance;       /* free-rolling wheels along their rolling direction */
     double rest_speed, rest_rate;    /* m/s, rad/s: below both ... */

@@ -547,19 +547,92 @@ static void test_curb_trip(void **state)
         assert_int_equal(part->kind, k == 0 ? RS_PART_WHEEL : RS_PART_BODY);
         /* the trip is the curb strike, not the tires settling on the road at the start */
         assert_close(run.outcome.trip_time, first->time, 0.0);
-        /* issue 9: the trip carries the sedan over the curb (it used to bounce back off the curb
-         * face at the tire's e 0.48 and roll onto its roof on the road side), and no impact adds
-         * energy */
+        /* issue 9: the trip carries the sedan over the curb, at the scenario's 25 mph (at other
+         * speeds: the next test) */
         const rs_ground_piece *curb = &sc->ground.pieces[first->piece];
         double far_side = curb->center[1] + curb->half_extents[1];
         print_message("  at rest at y = %.2f m, the curb's far side at %.2f m\n",
                       run.outcome.rest.position[1], far_side);
         if (k == 0) assert_true(run.outcome.rest.position[1] > far_side);
+        /* issue 9: no impact adds energy (the tire used to bounce back off the curb face at
+         * its e 0.48, gaining 34 kJ). Not so at every speed: over 23-28 mph an impact of about
+         * half the runs adds some (the planar model's gravity impulse on a point behind the CG),
+         * with either friction_cone; docs/sequence.md. */
         for (int i = 0; i < run.impact_count; i++)
             assert_true(run.impacts[i].energy_dissipated >= -1e-6);
         rs_run_free(&run);
         free(sc);
     }
+}
+
+/* Whether the trip carries the sedan over the curb is a knife edge: over 23-28 mph at 0.5 mph,
+ * it rests beyond the curb's far side at about half the speeds, with friction_cone ode or coulomb
+ * alike (7 of 11 with ode and 6 of 11 with coulomb when this was written), and at the others it falls back onto the
+ * road side or comes to rest on the curb; at the scenario's 25 mph it is carried over with ode
+ * (test_curb_trip) and not with coulomb. What must hold is that it is carried over at some of
+ * them, as it never was when the tire bounced back off the curb face (issue 9). */
+/* settings.friction_cone (sim/contact.c): the Ford sliding sideways at 8 m/s on its locked
+ * wheels. ODE's LCP shares the friction about equally among the four tires, so the trailing
+ * ones, lightly loaded, slide at more than twice mu N (the total is right); with coulomb each
+ * sliding point is at mu N to within 3 %, and the slide is v^2 / (2 mu g) to 1 %. */
+static void test_friction_cone(void **state)
+{
+    (void)state;
+    const char *const cones[2] = {"settings.friction_cone=ode", "settings.friction_cone=coulomb"};
+    double ratio[2], travel[2];
+    for (int k = 0; k < 2; k++) {
+        char err[512] = "";
+        rs_scenario *sc = scenario_from_text(
+            "type: initial\nvehicle: " FORD_SUV "\n"
+            "initial: {position: [0 m, 0 m, 0.70 m], roll: 0 deg, pitch: 0 deg, yaw: 0 deg,\n"
+            "          velocity: [0 m/s, 8 m/s, 0 m/s], body_rates: [0 rad/s, 0 rad/s, 0 rad/s]}\n",
+            &cones[k], 1, err, sizeof err);
+        if (!sc) fail_msg("%s", err);
+        rs_run run = {0};
+        simulate_ok(sc, &run);
+        assert_int_equal(run.outcome.quarter_turns, 0);
+        ratio[k] = run.outcome.friction_cone_max_ratio;
+        travel[k] = run.outcome.travel_distance;
+        double mu = sc->vehicle.parts[0].contact.sliding_friction;
+        assert_int_equal(sc->vehicle.parts[0].kind, RS_PART_WHEEL);
+        double expected = 8.0 * 8.0 / (2.0 * mu * sc->gravity);
+        print_message("%s: the largest |F_t| / mu N %.3f; slid %.3f m, v^2 / 2 mu g %.3f m\n",
+                      cones[k], ratio[k], travel[k], expected);
+        if (k == 1) assert_close(travel[k], expected, 0.01 * expected);
+        rs_run_free(&run);
+        free(sc);
+    }
+    assert_true(ratio[0] > 2.0);
+    assert_true(ratio[1] < 1.03);
+}
+
+static void test_curb_trip_carries_the_sedan_over_at_some_speeds(void **state)
+{
+    (void)state;
+    int over = 0, runs = 0;
+    for (int i = 0; i <= 10; i++, runs++) {
+        char speed[64], err[512];
+        snprintf(speed, sizeof speed, "initial.velocity=[0, %.1f mph, 0]", 23.0 + 0.5 * i);
+        const char *sets[] = {speed};
+        rs_scenario *sc = load_scenario(ROLLSIM_CONFIGS "/scenarios/curb-trip-sedan.yaml", sets,
+                                        1, err, sizeof err);
+        if (!sc) fail_msg("%s", err);
+        rs_run run = {0};
+        simulate_ok(sc, &run);
+        const rs_ground_piece *curb = NULL;
+        for (int k = 0; k < sc->ground.piece_count; k++)
+            if (strcmp(sc->ground.pieces[k].name, "curb") == 0) curb = &sc->ground.pieces[k];
+        assert_non_null(curb);
+        double far_side = curb->center[1] + curb->half_extents[1];
+        over += run.outcome.rest.position[1] > far_side;
+        print_message("  %.1f mph: at rest at y = %.2f m (the curb's far side at %.2f m), %d "
+                      "quarter-turns\n", 23.0 + 0.5 * i, run.outcome.rest.position[1], far_side,
+                      run.outcome.quarter_turns);
+        rs_run_free(&run);
+        free(sc);
+    }
+    print_message("carried over the curb at %d of %d speeds\n", over, runs);
+    assert_true(over >= 3);
 }
 
 /* Bottoming out (docs/sequence.md): with crush depths set, a part of an impact's region stops
@@ -961,6 +1034,8 @@ int main(void)
         cmocka_unit_test(test_joining_region_adds_no_vertical_speed),
         cmocka_unit_test(test_slow_touchdown_collision),
         cmocka_unit_test(test_pose_roll_limit),
+        cmocka_unit_test(test_curb_trip_carries_the_sedan_over_at_some_speeds),
+        cmocka_unit_test(test_friction_cone),
         cmocka_unit_test(test_rest_is_when_it_stopped),
         cmocka_unit_test(test_default_rollover_is_plausible),
     };

@@ -53,6 +53,8 @@ static cJSON *settings_json(const rs_scenario *sc)
     cJSON_AddStringToObject(o, "bottoming", bottomings[s->bottoming]);
     static const char *const slows[] = {"contact", "collision"};
     cJSON_AddStringToObject(o, "slow_touchdown", slows[s->slow_touchdown]);
+    static const char *const cones[] = {"ode", "coulomb"};
+    cJSON_AddStringToObject(o, "friction_cone", cones[s->friction_cone]);
     cJSON_AddBoolToObject(o, "free_rolling_wheels", s->free_rolling_wheels);
     cJSON_AddNumberToObject(o, "rolling_resistance", s->rolling_resistance);
     cJSON_AddNumberToObject(o, "rest_speed_mps", s->rest_speed);
@@ -313,6 +315,7 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
     cJSON_AddNumberToObject(j, "contact_touchdowns", o->contact_touchdowns);
     cJSON_AddNumberToObject(j, "contact_touchdown_speed_mps", o->contact_touchdown_speed);
     cJSON_AddItemToObject(j, "ground_budget", ground_budget_json(o));
+    cJSON_AddNumberToObject(j, "friction_cone_max_ratio", o->friction_cone_max_ratio);
     cJSON_AddNumberToObject(j, "steps", o->steps);
     cJSON_AddItemToObject(j, "settings", settings_json(sc));
     char hash[17];
