@@ -148,6 +148,10 @@ static bool impact_model(const run_context *c, int part, const rs_body_state *s,
         def->contact.duration = limited;
         if (solve_impact(def, rec) != 0) return false;
     }
+    /* An impact takes energy: where the model, its weight impulse included, would give some
+     * (a slow touchdown behind the CG, the weight's share of the push outweighing the impact's),
+     * the touchdown is the weight's, sustained contact (docs/sequence.md, "Is it an impact?"). */
+    if (rec->result.energy_loss < 0.0) return false;
 
     rec->part = part;
     rec->contact_parts = g.parts;

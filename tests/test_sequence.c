@@ -625,6 +625,10 @@ static void test_curb_trip_carries_the_sedan_over_at_some_speeds(void **state)
         assert_non_null(curb);
         double far_side = curb->center[1] + curb->half_extents[1];
         over += run.outcome.rest.position[1] > far_side;
+        /* no impact's model gives energy (before 2026-12-17 the runs at 24, 25, 27.5 and 28 mph
+         * had one: eq. 5 with the weight impulse, on a slow touchdown behind the CG) */
+        for (int j = 0; j < run.impact_count; j++)
+            assert_true(run.impacts[j].result.energy_loss >= 0.0);
         print_message("  %.1f mph: at rest at y = %.2f m (the curb's far side at %.2f m), %d "
                       "quarter-turns\n", 23.0 + 0.5 * i, run.outcome.rest.position[1], far_side,
                       run.outcome.quarter_turns);
