@@ -237,15 +237,6 @@ static double coulomb_ratio(const dJointFeedback *f, const contact_point *cp,
     return ratio;
 }
 
-/* ODE's LCP bounds a friction row by mu times the normal force its contact had when the row
- * entered the pivoting (lcp.cpp takes the rows with a findex last and fixes their bounds then);
- * as the friction rows come in the normal forces move on (load transfer), and the friction ends
- * up shared about equally among the sliding points whatever their load: a vehicle sliding
- * sideways on its locked wheels has its trailing tires at 1.4-1.8 times mu N and its leading
- * ones at 0.54 (the total right, at 0.69). With settings.friction_cone: coulomb the step is
- * solved again from the same state, each sliding point's coefficient scaled by mu N / |F_t| of
- * the last solution, until every sliding point is within CONE_TOLERANCE of mu N or CONE_PASSES
- * solutions have been made; with ode (the default), once. */
 /* The largest |F_t| / (mu N) of the step's contacts that carry at least 1 % of the weight,
  * sliding or past their bound (summary.json friction_cone_max_ratio). */
 static void note_friction_past_the_cone(run_context *c, const rs_body_state *s, double h,
@@ -262,6 +253,18 @@ static void note_friction_past_the_cone(run_context *c, const rs_body_state *s, 
     }
 }
 
+/* ODE's LCP bounds a friction row by mu times the normal force its contact had when the row
+ * entered the pivoting (lcp.cpp takes the rows with a findex last and fixes their bounds then);
+ * as the friction rows come in the normal forces move on (load transfer), and the friction ends
+ * up shared about equally among the sliding points whatever their load: a vehicle sliding
+ * sideways on its locked wheels has its trailing tires at 1.4-1.8 times mu N and its leading
+ * ones at 0.54 (the total right, at 0.69). With settings.friction_cone: coulomb the step is
+ * solved again from the same state, each sliding point's coefficient scaled by mu N / |F_t| of
+ * the last solution (a point holding within its bound is left alone), until every sliding point
+ * is within CONE_TOLERANCE of mu N or CONE_PASSES solutions have been made (the default); with
+ * ode, once. The scales stay within [1 / CONE_MAX_SCALE, CONE_MAX_SCALE] (a point that came in
+ * with no normal force has a bound of 0 whatever its coefficient) and carry over to the next
+ * step, where the loads are much the same, so most steps need one or two solutions. */
 #define CONE_PASSES 6
 #define CONE_TOLERANCE 0.02
 #define CONE_MAX_SCALE 4.0

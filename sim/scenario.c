@@ -42,6 +42,7 @@ rs_sim_settings rs_default_sim_settings(void)
     s.contact_damping = 4.5e4;
     s.contact_correction_speed = 0.1;
     s.joining = RS_JOINING_FRICTIONLESS;
+    s.friction_cone = RS_CONE_COULOMB;
     s.bottoming = RS_BOTTOMING_END;
     s.free_rolling_wheels = false;
     s.rolling_resistance = 0.015;

@@ -33,8 +33,8 @@ settings:                    # the model settings (docs/sequence.md); these are 
   rebound_speed: 1 m/s       # the contact point leaves at most this fast (elastic limit)
   impact_speed_ratio: 1.0    # an impact when (1+e)|v_zc| >= 1.0 g dt and |v_zc| >= 0.3 m/s;
   sustained_contact_speed: 0.3 m/s   # slower touchdowns are sustained contact (docs/sequence.md)
-  friction_cone: ode         # friction as ODE's LCP shares it among the sliding points, up to
-                             # several times mu N on a lightly loaded one (coulomb: each at mu N;
+  friction_cone: coulomb     # each sliding contact point's friction at mu N (ode: as ODE's LCP
+                             # shares it, up to several times mu N on a lightly loaded point;
                              # docs/sequence.md)
   free_rolling_wheels: false # the test vehicle's wheels are taken as locked (in park): they
                              # slide at the tire friction any way (true: they roll freely)
