@@ -302,8 +302,10 @@ static void solve_within_the_cones(run_context *c, const rs_body_state *s, doubl
         }
         if (within) break;
     }
-    for (int i = 0; coulomb && i < count; i++)
+    for (int i = 0; coulomb && i < count; i++) {
         c->cone_scale[points[i].part][points[i].slot] = scale[i];
+        c->cone_step[points[i].part] = c->run->outcome.steps;
+    }
     note_friction_past_the_cone(c, s, h, points);
 }
 
@@ -319,9 +321,7 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
     contact_point points[MAX_CONTACTS];
     const rs_vehicle *v = &c->sc->vehicle;
     int count = 0;
-    bool was_touching[RS_VEHICLE_MAX_PARTS];
     for (int i = 0; i < v->part_count; i++) {
-        was_touching[i] = c->touching[i] != 0u;
         c->touching[i] = 0u;
         if (clearance[i] > 0.0 || !seq_part_active(c, i, clearance[i])) continue;
         int n = part_contact_points(c, i, &pose, points + count, MAX_CONTACTS - count);
@@ -329,7 +329,7 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
         n = keep_deepest(points + count, n, MAX_POINTS_PER_PART);
         for (int j = 0; j < n; j++) points[count + j].slot = j;
         /* A part newly in contact starts its points' friction at its coefficient. */
-        if (!was_touching[i])
+        if (n > 0 && c->cone_step[i] != c->run->outcome.steps - 1)
             for (int j = 0; j < CONE_POINTS; j++) c->cone_scale[i][j] = 1.0;
         count += n;
     }

@@ -63,8 +63,11 @@ typedef struct run_context {
     int feedback_count;
     /* settings.friction_cone: coulomb: each contact point's scale of its coefficient in the
      * last contact step (sim/contact.c), by part and the point's place among the part's; the
-     * next step starts from it, since the load on the points changes little in a step. */
+     * next step starts from it, since the load on the points changes little in a step. A part
+     * that was not in the step just before (cone_step, the run's step count when its scales
+     * were written) starts from 1. */
     double cone_scale[RS_VEHICLE_MAX_PARTS][CONE_POINTS];
+    int cone_step[RS_VEHICLE_MAX_PARTS];
     unsigned touching[RS_VEHICLE_MAX_PARTS];   /* bit k: in sustained contact with piece k at the
                                                 * last step */
     double roll;                           /* accumulated roll, rad */
