@@ -135,6 +135,16 @@ static int keep_deepest(contact_point *points, int n, int keep)
  * two): the same Coulomb force, a smaller problem. Slower, both directions hold it. */
 #define SLIDING_SPEED 0.1
 
+/* A contact point's velocity along the ground in state s. */
+static void point_slip(const rs_body_state *s, const contact_point *cp, double slip[3])
+{
+    double arm[3], spin[3];
+    rs_sub(cp->position, s->position, arm);
+    rs_cross(s->angular_velocity, arm, spin);
+    rs_scale_add(s->velocity, 1.0, spin, slip);
+    rs_scale_add(slip, -rs_dot(slip, cp->normal), cp->normal, slip);
+}
+
 static void add_contact_joint(run_context *c, const rs_body_state *s, const contact_point *cp)
 {
     dContact contact;
@@ -151,11 +161,8 @@ static void add_contact_joint(run_context *c, const rs_body_state *s, const cont
         contact.surface.mu2 = cp->friction;
         for (int i = 0; i < 3; i++) contact.fdir1[i] = cp->rolling[i];
     } else if (cp->friction > 0.0) {
-        double arm[3], spin[3], slip[3];
-        rs_sub(cp->position, s->position, arm);
-        rs_cross(s->angular_velocity, arm, spin);
-        rs_scale_add(s->velocity, 1.0, spin, slip);
-        rs_scale_add(slip, -rs_dot(slip, cp->normal), cp->normal, slip);
+        double slip[3];
+        point_slip(s, cp, slip);
         if (rs_norm(slip) > SLIDING_SPEED && rs_normalize(slip) == 0) {
             contact.surface.mode |= dContactMu2 | dContactFDir1;
             contact.surface.mu2 = 0.0;
@@ -212,16 +219,6 @@ static void impacts_in_contact(run_context *c, rs_body_state *s)
     }
 }
 
-/* A contact point's velocity along the ground in state s. */
-static double point_slip(const rs_body_state *s, const contact_point *cp)
-{
-    double arm[3], spin[3], slip[3];
-    rs_sub(cp->position, s->position, arm);
-    rs_cross(s->angular_velocity, arm, spin);
-    rs_scale_add(s->velocity, 1.0, spin, slip);
-    rs_scale_add(slip, -rs_dot(slip, cp->normal), cp->normal, slip);
-    return rs_norm(slip);
-}
 
 /* A contact's friction against Coulomb's, |F_t| / (mu N), from the step's feedback: it must be
  * 1 where the point slides and at most 1 where it holds. 1 where there is nothing to hold to it
@@ -233,21 +230,21 @@ static double coulomb_ratio(const dJointFeedback *f, const contact_point *cp,
     if (!(cp->friction > 0.0) || !(fn > 0.0) || rs_norm(cp->rolling) > 0.0) return 1.0;
     rs_scale_add(f->f1, -fn, cp->normal, ft);
     double ratio = rs_norm(ft) / (cp->friction * fn);
-    if (ratio <= 1.0 && point_slip(after, cp) <= SLIDING_SPEED) return 1.0;
+    double slip[3];
+    point_slip(after, cp, slip);
+    if (ratio <= 1.0 && rs_norm(slip) <= SLIDING_SPEED) return 1.0;
     return ratio;
 }
 
 /* The largest |F_t| / (mu N) of the step's contacts that carry at least 1 % of the weight,
  * sliding or past their bound (summary.json friction_cone_max_ratio). */
-static void note_friction_past_the_cone(run_context *c, const rs_body_state *s, double h,
+static void note_friction_past_the_cone(run_context *c, const rs_body_state *after,
                                         const contact_point *points)
 {
-    rs_body_state after;
-    seq_get_state(c, s->time + h, &after);
     double least = 0.01 * c->sc->vehicle.mass * c->gravity;
     for (int i = 0; i < c->feedback_count; i++) {
         if (!(rs_dot(c->feedback[i].f1, points[i].normal) >= least)) continue;
-        double ratio = coulomb_ratio(&c->feedback[i], &points[i], &after);
+        double ratio = coulomb_ratio(&c->feedback[i], &points[i], after);
         c->run->outcome.friction_cone_max_ratio =
             fmax(c->run->outcome.friction_cone_max_ratio, ratio);
     }
@@ -306,7 +303,6 @@ static void solve_within_the_cones(run_context *c, const rs_body_state *s, doubl
         c->cone_scale[points[i].part][points[i].slot] = scale[i];
         c->cone_step[points[i].part] = c->run->outcome.steps;
     }
-    note_friction_past_the_cone(c, s, h, points);
 }
 
 /* One step of sustained contact from s; returns the work its contact forces did. */
@@ -351,6 +347,7 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
     rs_body_state before = *s;
     double t = s->time;
     seq_get_state(c, t + h, s);
+    note_friction_past_the_cone(c, s, points);
     double forces = contact_work(c, &before, s, h);
     for (int i = 0; i < c->feedback_count; i++)
         seq_book_contact_force(c, points[i].part, &before, points[i].normal, c->feedback[i].f1,
