@@ -4,10 +4,12 @@
  * the vehicle is at rest when it has stayed slow for settings.rest_hold. */
 #include "sim/rollover_internal.h"
 
+#include <assert.h>
 #include <ode/ode.h>
 #include <string.h>
 
 #include "sim/base/vec3.h"
+#include "sim/contact_solver.h"
 
 #define MAX_POINTS_PER_PART CONE_POINTS
 
@@ -305,10 +307,80 @@ static void solve_within_the_cones(run_context *c, const rs_body_state *s, doubl
     }
 }
 
+/* The convergence test of rollsim's contact solver: no contact force changed by more than this
+ * share of the vehicle's weight in its last sweep. */
+#define SOLVER_TOLERANCE 1e-6
+#define SOLVER_SWEEPS 500
+
+/* The contact problem of the step from s: ODE's soft terms for the step, the points' friction
+ * as add_contact_joint gives it to ODE, each point's first guess its force in the step before
+ * (none for a part that was not in it). */
+static void set_up_problem(const run_context *c, const rs_body_state *s, double h,
+                           const contact_point *points, int count, rs_contact_problem *p)
+{
+    *p = rs_default_contact_problem();
+    p->body = &c->free_body;
+    p->mass = c->sc->vehicle.mass;
+    p->gravity = c->gravity;
+    p->step = h;
+    memcpy(p->position, s->position, sizeof p->position);
+    memcpy(p->orientation, s->orientation, sizeof p->orientation);
+    memcpy(p->velocity, s->velocity, sizeof p->velocity);
+    memcpy(p->angular_velocity, s->angular_velocity, sizeof p->angular_velocity);
+    /* As add_contact_joint: the spring-damper's ERP and CFM over the contact step. */
+    double hc = c->set->contact_step, kp = c->set->contact_stiffness, kd = c->set->contact_damping;
+    p->normal_erp = hc * kp / (hc * kp + kd);
+    p->normal_cfm = 1.0 / (hc * kp + kd);
+    p->max_correcting_speed = c->set->contact_correction_speed;
+    p->tolerance = SOLVER_TOLERANCE * p->mass * c->gravity;
+    p->max_sweeps = SOLVER_SWEEPS;
+    p->point_count = count;
+    for (int i = 0; i < count; i++) {
+        const contact_point *cp = &points[i];
+        rs_contact_solver_point *sp = &p->points[i];
+        memcpy(sp->position, cp->position, sizeof sp->position);
+        memcpy(sp->normal, cp->normal, sizeof sp->normal);
+        sp->depth = cp->depth;
+        sp->friction = cp->friction;
+        memcpy(sp->rolling, cp->rolling, sizeof sp->rolling);
+        sp->rolling_friction = c->set->rolling_resistance;
+        bool warm = c->cone_step[cp->part] == c->run->outcome.steps - 1;
+        for (int k = 0; k < 3; k++)
+            sp->warm_force[k] = warm ? c->warm_force[cp->part][cp->slot][k] : 0.0;
+    }
+}
+
+/* settings.contact_solver: rollsim: the step solved by sim/contact_solver.c, Coulomb's law at
+ * every point in one solve; its forces are written where ODE's joint feedback would be. */
+static void solve_in_one(run_context *c, const rs_body_state *s, double h,
+                         const contact_point *points, int count, rs_body_state *after)
+{
+    rs_contact_problem problem;
+    rs_contact_solution solution;
+    set_up_problem(c, s, h, points, count, &problem);
+    int status = rs_contact_solve(&problem, &solution);
+    assert(status == 0);   /* the problem is made here: count <= MAX_CONTACTS, h > 0 */
+    (void)status;
+    c->feedback_count = count;
+    for (int i = 0; i < count; i++) {
+        memcpy(c->feedback[i].f1, solution.force[i], 3 * sizeof(double));
+        memcpy(c->feedback[i].t1, solution.torque[i], 3 * sizeof(double));
+        memcpy(c->warm_force[points[i].part][points[i].slot], solution.force[i],
+               3 * sizeof(double));
+        c->cone_step[points[i].part] = c->run->outcome.steps;
+    }
+    after->time = s->time + h;
+    memcpy(after->position, solution.position, sizeof after->position);
+    memcpy(after->orientation, solution.orientation, sizeof after->orientation);
+    memcpy(after->velocity, solution.velocity, sizeof after->velocity);
+    memcpy(after->angular_velocity, solution.angular_velocity, sizeof after->angular_velocity);
+}
+
 /* One step of sustained contact from s; returns the work its contact forces did. */
 static double contact_step(run_context *c, rs_body_state *s, double h, double work[MAX_PULSES])
 {
-    seq_set_state(c, s);
+    bool rollsim = c->set->contact_solver == RS_SOLVER_ROLLSIM;
+    if (!rollsim) seq_set_state(c, s);
     c->feedback_count = 0;
     rs_part_pose pose;
     seq_pose_of(s, &pose);
@@ -343,17 +415,21 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
         }
     }
     if (count > 0 && c->pulse_count > 0) c->run->impacts[c->pulses[0].impact].undisturbed = false;
-    solve_within_the_cones(c, s, h, points, count);
     rs_body_state before = *s;
     double t = s->time;
-    seq_get_state(c, t + h, s);
+    if (rollsim) {
+        solve_in_one(c, &before, h, points, count, s);
+    } else {
+        solve_within_the_cones(c, s, h, points, count);
+        seq_get_state(c, t + h, s);
+    }
     note_friction_past_the_cone(c, s, points);
     double forces = contact_work(c, &before, s, h);
     for (int i = 0; i < c->feedback_count; i++)
         seq_book_contact_force(c, points[i].part, &before, points[i].normal, c->feedback[i].f1,
                                c->feedback[i].t1, h);
     seq_apply_pulses(c, t, h, s, work);
-    seq_set_state(c, s);
+    if (!rollsim) seq_set_state(c, s);
     return forces;
 }
 

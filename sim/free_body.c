@@ -73,26 +73,40 @@ static void finite_rotation(dQuaternion q, const double w[3], double h)
     dNormalize4(q);
 }
 
+void rs_free_body_frame_of(const rs_free_body *body, const double orientation[4],
+                           const double angular_velocity[3], double h, rs_free_body_frame *frame)
+{
+    /* What dBodySetQuaternion leaves in the body. */
+    memcpy(frame->orientation, orientation, sizeof frame->orientation);
+    dNormalize4(frame->orientation);
+    dRfromQ(frame->rotation, frame->orientation);
+    /* Stage 0: the world-frame tensors and the gyroscopic torque. */
+    memset(frame->inverse_inertia, 0, sizeof frame->inverse_inertia);   /* padding: read, unused */
+    memset(frame->inertia, 0, sizeof frame->inertia);
+    to_world_frame(frame->rotation, body->inverse_inertia, frame->inverse_inertia);
+    to_world_frame(frame->rotation, body->inertia, frame->inertia);
+    gyroscopic_torque(frame->inertia, angular_velocity, h, frame->gyroscopic_torque);
+}
+
+void rs_free_body_rotate(const double orientation[4], const double angular_velocity[3], double h,
+                         double orientation_out[4])
+{
+    dQuaternion q = {orientation[0], orientation[1], orientation[2], orientation[3]};
+    finite_rotation(q, angular_velocity, h);
+    memcpy(orientation_out, q, sizeof q);
+}
+
 void rs_free_body_turn(const rs_free_body *body, const double orientation[4],
                        const double angular_velocity[3], double h, double orientation_out[4],
                        double angular_velocity_out[3])
 {
-    /* What dBodySetQuaternion and dBodySetAngularVel leave in the body. */
-    dQuaternion q = {orientation[0], orientation[1], orientation[2], orientation[3]};
-    dNormalize4(q);
-    dMatrix3 R;
-    dRfromQ(R, q);
-    dVector3 w = {angular_velocity[0], angular_velocity[1], angular_velocity[2]};
-    /* Stage 0: the world-frame tensors and the gyroscopic torque. */
-    dMatrix3 inverse_world = {0}, inertia_world = {0};   /* their padding is read, not used */
-    to_world_frame(R, body->inverse_inertia, inverse_world);
-    to_world_frame(R, body->inertia, inertia_world);
-    double torque[3];
-    gyroscopic_torque(inertia_world, w, h, torque);
+    rs_free_body_frame frame;
+    rs_free_body_frame_of(body, orientation, angular_velocity, h, &frame);
     /* Stage 4, no constraint force: w += invI (tau h); then the rotation with the new w. */
+    const double *torque = frame.gyroscopic_torque;
+    dVector3 w = {angular_velocity[0], angular_velocity[1], angular_velocity[2]};
     dVector3 impulse = {torque[0] * h, torque[1] * h, torque[2] * h};
-    dMultiplyAdd0_331(w, inverse_world, impulse);
-    finite_rotation(q, w, h);
-    memcpy(orientation_out, q, 4 * sizeof(double));
+    dMultiplyAdd0_331(w, frame.inverse_inertia, impulse);
+    rs_free_body_rotate(frame.orientation, w, h, orientation_out);
     memcpy(angular_velocity_out, w, 3 * sizeof(double));
 }

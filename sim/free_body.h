@@ -22,6 +22,26 @@ typedef struct rs_free_body {
 /* The body of this mass (the dMass given to dBodySetMass). */
 void rs_free_body_init(rs_free_body *body, const dMass *mass);
 
+/* What stage 0 of dWorldStep makes of a body's state before any constraint is solved: the
+ * orientation as dBodySetQuaternion normalises it, its rotation matrix, the world-frame inertia
+ * and inverse inertia (R I R^T, ODE's padded layout) and the implicit gyroscopic torque of the
+ * step (N m, world). A contact solver for this body (sim/contact_solver.h) starts from it. */
+typedef struct rs_free_body_frame {
+    dQuaternion orientation;
+    dMatrix3 rotation;
+    dMatrix3 inverse_inertia;   /* world, 1 / (kg m^2) */
+    dMatrix3 inertia;           /* world, kg m^2 */
+    double gyroscopic_torque[3];
+} rs_free_body_frame;
+
+void rs_free_body_frame_of(const rs_free_body *body, const double orientation[4],
+                           const double angular_velocity[3], double h, rs_free_body_frame *frame);
+
+/* dxStepBody's finite rotation: the (normalised) orientation turned by the exact rotation of the
+ * step's new angular velocity over h, then normalised. The output may be the input. */
+void rs_free_body_rotate(const double orientation[4], const double angular_velocity[3], double h,
+                         double orientation_out[4]);
+
 /* One step of h seconds from orientation (a quaternion w, x, y, z; normalised first, as
  * dBodySetQuaternion does) and angular velocity (world frame, rad/s). The outputs may be the
  * inputs. */

@@ -68,6 +68,9 @@ typedef struct run_context {
      * were written) starts from 1. */
     double cone_scale[RS_VEHICLE_MAX_PARTS][CONE_POINTS];
     int cone_step[RS_VEHICLE_MAX_PARTS];
+    /* settings.contact_solver: rollsim: each contact point's force (world, N) in the last contact
+     * step, by part and place as cone_scale: the next step's first guess. */
+    double warm_force[RS_VEHICLE_MAX_PARTS][CONE_POINTS][3];
     unsigned touching[RS_VEHICLE_MAX_PARTS];   /* bit k: in sustained contact with piece k at the
                                                 * last step */
     double roll;                           /* accumulated roll, rad */

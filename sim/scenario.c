@@ -43,6 +43,7 @@ rs_sim_settings rs_default_sim_settings(void)
     s.contact_correction_speed = 0.1;
     s.joining = RS_JOINING_FRICTIONLESS;
     s.friction_cone = RS_CONE_COULOMB;
+    s.contact_solver = RS_SOLVER_ODE;
     s.bottoming = RS_BOTTOMING_END;
     s.free_rolling_wheels = false;
     s.rolling_resistance = 0.015;
@@ -159,6 +160,9 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
     static const char *const cones[] = {"ode", "coulomb", NULL};
     s->friction_cone = (rs_friction_cone)rs_config_choice(rd, map, "friction_cone", cones,
                                                           d.friction_cone, false);
+    static const char *const solvers[] = {"ode", "rollsim", NULL};
+    s->contact_solver = (rs_contact_solver)rs_config_choice(rd, map, "contact_solver", solvers,
+                                                            d.contact_solver, false);
     s->free_rolling_wheels = rs_config_bool(rd, map, "free_rolling_wheels", d.free_rolling_wheels);
     s->rolling_resistance = rs_config_quantity_in(rd, map, "rolling_resistance", RS_DIM_NONE,
                                                   d.rolling_resistance, false, 0.0, 1.0);

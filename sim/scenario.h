@@ -64,6 +64,10 @@ typedef enum rs_slow_touchdown { RS_SLOW_CONTACT = 0, RS_SLOW_COLLISION } rs_slo
 /* How sustained contact shares friction among its sliding points: as ODE's LCP leaves it (about
  * equally, whatever each point's load), or each at Coulomb's mu N (re-solved; sim/contact.c). */
 typedef enum rs_friction_cone { RS_CONE_ODE = 0, RS_CONE_COULOMB } rs_friction_cone;
+/* What solves a sustained-contact step: ODE's dWorldStep with contact joints (friction as
+ * friction_cone says), or rollsim's own step for one body, Coulomb's law exact at every point in
+ * one solve (sim/contact_solver.h; friction_cone then does not enter). */
+typedef enum rs_contact_solver { RS_SOLVER_ODE = 0, RS_SOLVER_ROLLSIM } rs_contact_solver;
 
 typedef enum rs_point_rule { RS_POINT_DEEPEST = 0, RS_POINT_MIDDLE, RS_POINT_PRESSURE } rs_point_rule;
 
@@ -90,6 +94,7 @@ typedef struct rs_sim_settings {
     rs_bottoming bottoming;          /* what an impact does when its region bottoms out */
     rs_slow_touchdown slow_touchdown; /* a closing touchdown with no representative impact */
     rs_friction_cone friction_cone;  /* how sliding points' friction is held to mu N */
+    rs_contact_solver contact_solver; /* what steps sustained contact */
     bool free_rolling_wheels;        /* wheels roll freely (else locked: they slide any way) */
     double rolling_resistance;       /* free-rolling wheels along their rolling direction */
     double rest_speed, rest_rate;    /* m/s, rad/s: below both ... */

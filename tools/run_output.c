@@ -55,6 +55,8 @@ static cJSON *settings_json(const rs_scenario *sc)
     cJSON_AddStringToObject(o, "slow_touchdown", slows[s->slow_touchdown]);
     static const char *const cones[] = {"ode", "coulomb"};
     cJSON_AddStringToObject(o, "friction_cone", cones[s->friction_cone]);
+    static const char *const solvers[] = {"ode", "rollsim"};
+    cJSON_AddStringToObject(o, "contact_solver", solvers[s->contact_solver]);
     cJSON_AddBoolToObject(o, "free_rolling_wheels", s->free_rolling_wheels);
     cJSON_AddNumberToObject(o, "rolling_resistance", s->rolling_resistance);
     cJSON_AddNumberToObject(o, "rest_speed_mps", s->rest_speed);

@@ -1,0 +1,319 @@
+/* The contact step of sim/contact_solver.h: ODE 0.16.2's rows and update for one body, Coulomb's
+ * law at each point by projected Gauss-Seidel.
+ *
+ * The body being one, its Delassus matrix W = J M^-1 J^T (3N x 3N) has rank 6: a sweep does not
+ * need it stored. Each point keeps its rows of J and of M^-1 J^T and its own 3x3 block of W; the
+ * others' forces reach it through the velocity change they make, u = M^-1 J^T lambda, so that
+ * row i of W lambda is J_i u. That is Gauss-Seidel on W itself, in 6N operations a point instead
+ * of 9N, and 60 doubles a point instead of 9N^2. */
+#include "sim/contact_solver.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "sim/base/vec3.h"
+
+enum { NORMAL, TANGENT1, TANGENT2 };
+
+/* A point's three rows, as step.cpp's stage 2 builds them. */
+typedef struct point_rows {
+    double direction[3][3];       /* J's linear part: n, t1, t2 */
+    double moment[3][3];          /* J's angular part: arm x direction */
+    double turning[3][3];         /* I^-1 (arm x direction): M^-1 J^T's angular part */
+    double block[3][3];           /* W's diagonal block, plus cfm / h on its diagonal */
+    double rhs[3];                /* c / h - J (v / h + M^-1 f_ext) */
+    double cfm[3];                /* cfm / h of each row */
+    double mu[2];                 /* the cone's radii along t1 and t2, per newton of N */
+    double force[3];              /* lambda: N, t1 and t2 components, N */
+} point_rows;
+
+typedef struct body_motion {
+    double linear[3], angular[3];
+} body_motion;
+
+rs_contact_problem rs_default_contact_problem(void)
+{
+    rs_contact_problem p;
+    memset(&p, 0, sizeof p);
+    p.normal_erp = 0.2;
+    p.normal_cfm = RS_ODE_WORLD_CFM;
+    p.friction_cfm = RS_ODE_WORLD_CFM;
+    p.max_correcting_speed = INFINITY;
+    p.tolerance = 1e-6;
+    p.max_sweeps = 500;
+    return p;
+}
+
+/* dMultiply0_331 with rollsim's vectors: out = M v for ODE's padded 3x4 M. */
+static void padded_times(const dMatrix3 M, const double v[3], double out[3])
+{
+    dVector3 in = {v[0], v[1], v[2], 0.0}, res;
+    dMultiply0_331(res, M, in);
+    memcpy(out, res, 3 * sizeof(double));
+}
+
+/* The tangents of a point: a free wheel's rolling direction and n x it; else dPlaneSpace's. */
+static void tangent_frame(const rs_contact_solver_point *cp, double t1[3], double t2[3])
+{
+    if (rs_norm(cp->rolling) > 0.0) {
+        memcpy(t1, cp->rolling, 3 * sizeof(double));
+        rs_cross(cp->normal, t1, t2);
+        return;
+    }
+    dVector3 n = {cp->normal[0], cp->normal[1], cp->normal[2], 0.0}, p, q;
+    dPlaneSpace(n, p, q);
+    memcpy(t1, p, 3 * sizeof(double));
+    memcpy(t2, q, 3 * sizeof(double));
+}
+
+/* What the body would do in the step without its contacts, per second: v / h + M^-1 f_ext
+ * (step.cpp's rhs_tmp). */
+static void free_motion(const rs_contact_problem *p, const rs_free_body_frame *frame,
+                        const double external_force[3], double inverse_mass, body_motion *free)
+{
+    double h_inverse = dRecip(p->step), turn[3];
+    for (int k = 0; k < 3; k++)
+        free->linear[k] = external_force[k] * inverse_mass + p->velocity[k] * h_inverse;
+    padded_times(frame->inverse_inertia, frame->gyroscopic_torque, turn);
+    for (int k = 0; k < 3; k++) free->angular[k] = turn[k] + p->angular_velocity[k] * h_inverse;
+}
+
+/* A point's rows: J, M^-1 J^T, the block of W, the right-hand side (contact.cpp's getInfo2 and
+ * step.cpp's stage 2). */
+static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *frame,
+                       const rs_contact_solver_point *cp, double inverse_mass,
+                       const body_motion *free, point_rows *r)
+{
+    double h_inverse = dRecip(p->step), arm[3];
+    rs_sub(cp->position, p->position, arm);
+    memcpy(r->direction[NORMAL], cp->normal, 3 * sizeof(double));
+    tangent_frame(cp, r->direction[TANGENT1], r->direction[TANGENT2]);
+    bool rolling = rs_norm(cp->rolling) > 0.0;
+    r->mu[0] = rolling ? cp->rolling_friction : cp->friction;
+    r->mu[1] = cp->friction;
+    for (int k = 0; k < 3; k++) {
+        rs_cross(arm, r->direction[k], r->moment[k]);
+        padded_times(frame->inverse_inertia, r->moment[k], r->turning[k]);
+    }
+    double depth = cp->depth > 0.0 ? cp->depth : 0.0;
+    double pushout = h_inverse * p->normal_erp * depth;
+    double correction = pushout > p->max_correcting_speed ? p->max_correcting_speed : pushout;
+    r->cfm[NORMAL] = p->normal_cfm * h_inverse;
+    r->cfm[TANGENT1] = r->cfm[TANGENT2] = p->friction_cfm * h_inverse;
+    for (int a = 0; a < 3; a++) {
+        for (int b = 0; b < 3; b++)
+            r->block[a][b] = rs_dot(r->direction[a], r->direction[b]) * inverse_mass +
+                             rs_dot(r->moment[a], r->turning[b]);
+        r->block[a][a] += r->cfm[a];
+        double c = a == NORMAL ? correction : 0.0;
+        r->rhs[a] = c * h_inverse - (rs_dot(r->direction[a], free->linear) +
+                                     rs_dot(r->moment[a], free->angular));
+    }
+}
+
+/* The velocity change, per second, that a change of a point's force makes: u += M^-1 J^T d. */
+static void add_to_motion(const point_rows *r, const double change[3], double inverse_mass,
+                          body_motion *u)
+{
+    for (int k = 0; k < 3; k++) {
+        rs_scale_add(u->linear, change[k] * inverse_mass, r->direction[k], u->linear);
+        rs_scale_add(u->angular, change[k], r->turning[k], u->angular);
+    }
+}
+
+/* A force held to its point's cone: N >= 0, the tangential part scaled onto the ellipse
+ * (F1 / mu1)^2 + (F2 / mu2)^2 <= N^2 if beyond it (a direction of mu 0 has none). */
+static void clamp_to_cone(const point_rows *r, double force[3])
+{
+    double n = force[NORMAL] > 0.0 ? force[NORMAL] : 0.0, reach = 0.0;
+    force[NORMAL] = n;
+    for (int k = 0; k < 2; k++) {
+        if (!(r->mu[k] > 0.0)) force[TANGENT1 + k] = 0.0;
+        else reach += (force[TANGENT1 + k] / r->mu[k]) * (force[TANGENT1 + k] / r->mu[k]);
+    }
+    reach = sqrt(reach);
+    if (reach > n)
+        for (int k = 0; k < 2; k++) force[TANGENT1 + k] *= reach > 0.0 ? n / reach : 0.0;
+}
+
+/* The sliding force of a 2-D tangential problem in the cone's scaled coordinates y = F / mu:
+ * slip s = G y + q, |y| = radius with s opposite y, i.e. (G + sigma I) y = -q for the sigma >= 0
+ * that makes |y| the radius (|y| falls with sigma; Newton's method on 1 / |y|, which is concave
+ * in sigma, comes to the root from below without overshooting it). Called only when the stick
+ * solution -G^-1 q lies outside the radius. */
+static void slide_on_the_cone(const double G[2][2], const double q[2], double radius,
+                              double y[2])
+{
+    double sigma = 0.0, length = 0.0;
+    for (int iteration = 0; iteration < 60; iteration++) {
+        double a = G[0][0] + sigma, b = G[0][1], d = G[1][1] + sigma;
+        double det = a * d - b * b;
+        y[0] = -(d * q[0] - b * q[1]) / det;
+        y[1] = -(a * q[1] - b * q[0]) / det;
+        length = sqrt(y[0] * y[0] + y[1] * y[1]);
+        if (fabs(length - radius) <= 1e-13 * radius) break;
+        /* d|y| / d sigma = -(y . (G + sigma I)^-1 y) / |y| */
+        double z0 = (d * y[0] - b * y[1]) / det, z1 = (a * y[1] - b * y[0]) / det;
+        double slope = -(y[0] * z0 + y[1] * z1) / length;
+        double next = sigma + (length / slope) * (1.0 - length / radius);
+        if (!(next > sigma)) break;   /* rounding: no further progress */
+        sigma = next;
+    }
+    double scale = length > 0.0 ? radius / length : 0.0;   /* exactly on the edge */
+    y[0] *= scale;
+    y[1] *= scale;
+}
+
+/* The tangential forces of one point for its normal force, the others' held: the slip of its two
+ * rows is w = slip + G (F - F0), F0 its forces before. Sticking if that is possible within the
+ * cone, else sliding on its edge with the force opposite the slip (maximal dissipation). */
+static void solve_tangential(const point_rows *r, const double slip[2], double tangential[2])
+{
+    double N = r->force[NORMAL], mu1 = r->mu[0], mu2 = r->mu[1];
+    double G[2][2] = {{r->block[1][1], r->block[1][2]}, {r->block[2][1], r->block[2][2]}};
+    double old[2] = {r->force[TANGENT1], r->force[TANGENT2]};
+    /* q: the slip at zero tangential force */
+    double q[2] = {slip[0] - G[0][0] * old[0] - G[0][1] * old[1],
+                   slip[1] - G[1][0] * old[0] - G[1][1] * old[1]};
+    tangential[0] = tangential[1] = 0.0;
+    if (!(N > 0.0)) return;
+    if (!(mu1 > 0.0) || !(mu2 > 0.0)) {   /* one direction only, or none */
+        int k = mu1 > 0.0 ? 0 : 1;
+        if (!(r->mu[k] > 0.0)) return;
+        double f = -q[k] / G[k][k], bound = r->mu[k] * N;
+        tangential[k] = f > bound ? bound : (f < -bound ? -bound : f);
+        return;
+    }
+    double det = G[0][0] * G[1][1] - G[0][1] * G[1][0];
+    double stick[2] = {-(G[1][1] * q[0] - G[0][1] * q[1]) / det,
+                       -(G[0][0] * q[1] - G[1][0] * q[0]) / det};
+    double s0 = stick[0] / mu1, s1 = stick[1] / mu2;
+    if (s0 * s0 + s1 * s1 <= N * N) {
+        tangential[0] = stick[0];
+        tangential[1] = stick[1];
+        return;
+    }
+    /* y = S^-1 F with S = diag(mu1, mu2): the slip's scaled form S w = (S G S) y + S q */
+    double Gs[2][2] = {{mu1 * G[0][0] * mu1, mu1 * G[0][1] * mu2},
+                       {mu2 * G[1][0] * mu1, mu2 * G[1][1] * mu2}};
+    double qs[2] = {mu1 * q[0], mu2 * q[1]}, y[2];
+    slide_on_the_cone(Gs, qs, N, y);
+    tangential[0] = mu1 * y[0];
+    tangential[1] = mu2 * y[1];
+}
+
+/* One Gauss-Seidel step on a point's block; returns the largest change of its forces. */
+static double relax_point(point_rows *r, double inverse_mass, body_motion *u)
+{
+    double w[3], change[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < 3; k++)
+        w[k] = rs_dot(r->direction[k], u->linear) + rs_dot(r->moment[k], u->angular) +
+               r->cfm[k] * r->force[k] - r->rhs[k];
+    double normal = r->force[NORMAL] - w[NORMAL] / r->block[NORMAL][NORMAL];
+    if (!(normal > 0.0)) normal = 0.0;
+    change[NORMAL] = normal - r->force[NORMAL];
+    r->force[NORMAL] = normal;
+    double slip[2] = {w[TANGENT1] + r->block[1][0] * change[NORMAL],
+                      w[TANGENT2] + r->block[2][0] * change[NORMAL]}, tangential[2];
+    solve_tangential(r, slip, tangential);
+    for (int k = 0; k < 2; k++) {
+        change[TANGENT1 + k] = tangential[k] - r->force[TANGENT1 + k];
+        r->force[TANGENT1 + k] = tangential[k];
+    }
+    add_to_motion(r, change, inverse_mass, u);
+    double largest = 0.0;
+    for (int k = 0; k < 3; k++) largest = fmax(largest, fabs(change[k]));
+    return largest;
+}
+
+/* The forces, from the points' first guesses, swept to the tolerance. */
+static void solve_forces(const rs_contact_problem *p, point_rows *rows, double inverse_mass,
+                         rs_contact_solution *s)
+{
+    body_motion u = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+    for (int i = 0; i < p->point_count; i++) {
+        point_rows *r = &rows[i];
+        for (int k = 0; k < 3; k++) r->force[k] = rs_dot(r->direction[k], p->points[i].warm_force);
+        clamp_to_cone(r, r->force);
+        add_to_motion(r, r->force, inverse_mass, &u);
+    }
+    s->converged = false;
+    s->change = INFINITY;
+    for (s->sweeps = 0; s->sweeps < p->max_sweeps && !s->converged;) {
+        double change = 0.0;
+        for (int i = 0; i < p->point_count; i++)
+            change = fmax(change, relax_point(&rows[i], inverse_mass, &u));
+        s->sweeps++;
+        s->change = change;
+        s->converged = change <= p->tolerance;
+    }
+}
+
+/* The step without contacts: the free body of sim/flight.c, bit for bit. */
+static void free_flight(const rs_contact_problem *p, rs_contact_solution *s)
+{
+    double h = p->step;
+    rs_free_body_turn(p->body, p->orientation, p->angular_velocity, h, s->orientation,
+                      s->angular_velocity);
+    for (int i = 0; i < 3; i++) {
+        s->position[i] = p->position[i] + p->velocity[i] * h;
+        s->velocity[i] = p->velocity[i];
+    }
+    s->position[2] -= 0.5 * p->gravity * h * h;
+    s->velocity[2] -= p->gravity * h;
+    s->sweeps = 0;
+    s->change = 0.0;
+    s->converged = true;
+}
+
+/* Stage 4 and dxStepBody: the velocities from the forces, then the position and the turn. */
+static void advance_body(const rs_contact_problem *p, const rs_free_body_frame *frame,
+                         const double external_force[3], double inverse_mass,
+                         const double force[3], const double torque[3], rs_contact_solution *s)
+{
+    double h = p->step, h_over_mass = h * inverse_mass;
+    dVector3 w = {p->angular_velocity[0], p->angular_velocity[1], p->angular_velocity[2], 0.0};
+    dVector3 turn;
+    for (int k = 0; k < 3; k++) {
+        s->velocity[k] = p->velocity[k] + (force[k] + external_force[k]) * h_over_mass;
+        turn[k] = (torque[k] + frame->gyroscopic_torque[k]) * h;
+    }
+    dMultiplyAdd0_331(w, frame->inverse_inertia, turn);
+    memcpy(s->angular_velocity, w, 3 * sizeof(double));
+    for (int k = 0; k < 3; k++) s->position[k] = p->position[k] + h * s->velocity[k];
+    rs_free_body_rotate(frame->orientation, s->angular_velocity, h, s->orientation);
+}
+
+int rs_contact_solve(const rs_contact_problem *p, rs_contact_solution *s)
+{
+    if (!p->body || !(p->mass > 0.0) || !(p->step > 0.0) || p->point_count < 0 ||
+        p->point_count > RS_CONTACT_SOLVER_MAX_POINTS)
+        return -1;
+    if (p->point_count == 0) {
+        free_flight(p, s);
+        return 0;
+    }
+    rs_free_body_frame frame;
+    rs_free_body_frame_of(p->body, p->orientation, p->angular_velocity, p->step, &frame);
+    double inverse_mass = dRecip(p->mass);
+    double external_force[3] = {0.0, 0.0, 0.0 + p->mass * -p->gravity};   /* ODE's facc */
+    body_motion free;
+    free_motion(p, &frame, external_force, inverse_mass, &free);
+    point_rows rows[RS_CONTACT_SOLVER_MAX_POINTS];
+    for (int i = 0; i < p->point_count; i++)
+        build_rows(p, &frame, &p->points[i], inverse_mass, &free, &rows[i]);
+    solve_forces(p, rows, inverse_mass, s);
+    double force[3] = {0.0, 0.0, 0.0}, torque[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < p->point_count; i++) {
+        const point_rows *r = &rows[i];
+        for (int k = 0; k < 3; k++) s->force[i][k] = s->torque[i][k] = 0.0;
+        for (int k = 0; k < 3; k++) {   /* J^T lambda, row by row as step.cpp sums it */
+            rs_scale_add(s->force[i], r->force[k], r->direction[k], s->force[i]);
+            rs_scale_add(s->torque[i], r->force[k], r->moment[k], s->torque[i]);
+        }
+        rs_scale_add(force, 1.0, s->force[i], force);
+        rs_scale_add(torque, 1.0, s->torque[i], torque);
+    }
+    advance_body(p, &frame, external_force, inverse_mass, force, torque, s);
+    return 0;
+}
