@@ -307,8 +307,8 @@ static void solve_within_the_cones(run_context *c, const rs_body_state *s, doubl
     }
 }
 
-/* The convergence test of rollsim's contact solver: no contact force changed by more than this
- * share of the vehicle's weight in its last sweep. */
+/* The convergence test of rollsim's contact solver: no contact point's velocity after the step
+ * changed by more than this in its last sweep (m/s). */
 #define SOLVER_TOLERANCE 1e-6
 #define SOLVER_SWEEPS 500
 
@@ -332,7 +332,7 @@ static void set_up_problem(const run_context *c, const rs_body_state *s, double 
     p->normal_erp = hc * kp / (hc * kp + kd);
     p->normal_cfm = 1.0 / (hc * kp + kd);
     p->max_correcting_speed = c->set->contact_correction_speed;
-    p->tolerance = SOLVER_TOLERANCE * p->mass * c->gravity;
+    p->tolerance = SOLVER_TOLERANCE;
     p->max_sweeps = SOLVER_SWEEPS;
     p->point_count = count;
     for (int i = 0; i < count; i++) {

@@ -202,8 +202,8 @@ static void solve_tangential(const point_rows *r, const double slip[2], double t
     tangential[1] = mu2 * y[1];
 }
 
-/* One Gauss-Seidel step on a point's block; returns the largest change of its forces. */
-static double relax_point(point_rows *r, double inverse_mass, body_motion *u)
+/* One Gauss-Seidel step on a point's block. */
+static void relax_point(point_rows *r, double inverse_mass, body_motion *u)
 {
     double w[3], change[3] = {0.0, 0.0, 0.0};
     for (int k = 0; k < 3; k++)
@@ -221,12 +221,21 @@ static double relax_point(point_rows *r, double inverse_mass, body_motion *u)
         r->force[TANGENT1 + k] = tangential[k];
     }
     add_to_motion(r, change, inverse_mass, u);
-    double largest = 0.0;
-    for (int k = 0; k < 3; k++) largest = fmax(largest, fabs(change[k]));
-    return largest;
 }
 
-/* The forces, from the points' first guesses, swept to the tolerance. */
+/* A bound on the change of any point's velocity per second, within `reach` of the CG, between
+ * two motions: the forces that differ only by what cancels out on the body (two points pushing
+ * against each other, the null space of J^T, where Gauss-Seidel drifts slowly) change nothing. */
+static double motion_change(const body_motion *a, const body_motion *b, double reach)
+{
+    double linear[3], angular[3];
+    rs_sub(a->linear, b->linear, linear);
+    rs_sub(a->angular, b->angular, angular);
+    return rs_norm(linear) + rs_norm(angular) * reach;
+}
+
+/* The forces, from the points' first guesses, swept until no point's velocity after the step
+ * changes by more than the tolerance in a sweep. */
 static void solve_forces(const rs_contact_problem *p, point_rows *rows, double inverse_mass,
                          rs_contact_solution *s)
 {
@@ -237,15 +246,20 @@ static void solve_forces(const rs_contact_problem *p, point_rows *rows, double i
         clamp_to_cone(r, r->force);
         add_to_motion(r, r->force, inverse_mass, &u);
     }
+    double reach = 0.0;   /* the farthest point from the CG */
+    for (int i = 0; i < p->point_count; i++) {
+        double arm[3];
+        rs_sub(p->points[i].position, p->position, arm);
+        reach = fmax(reach, rs_norm(arm));
+    }
     s->converged = false;
     s->change = INFINITY;
     for (s->sweeps = 0; s->sweeps < p->max_sweeps && !s->converged;) {
-        double change = 0.0;
-        for (int i = 0; i < p->point_count; i++)
-            change = fmax(change, relax_point(&rows[i], inverse_mass, &u));
+        body_motion before = u;
+        for (int i = 0; i < p->point_count; i++) relax_point(&rows[i], inverse_mass, &u);
         s->sweeps++;
-        s->change = change;
-        s->converged = change <= p->tolerance;
+        s->change = motion_change(&before, &u, reach) * p->step;
+        s->converged = s->change <= p->tolerance;
     }
 }
 

@@ -26,8 +26,10 @@
  * each block its normal row (projected onto N >= 0) and then its tangential pair, solved exactly
  * for that N (the stick solution if it lies in the cone, else the point of the cone's edge
  * where the slip opposes the force: a one-dimensional root, found by Newton's method). It
- * sweeps until no force changed by more than `tolerance` in a sweep, or `max_sweeps`. The
- * same problem gives the same bits. */
+ * sweeps until no point's velocity after the step changed by more than `tolerance` in a sweep,
+ * or `max_sweeps`. (Not the forces: where points hold, the forces that push them against each
+ * other are not determined by the body's motion, and Gauss-Seidel drifts along them slowly.)
+ * The same problem gives the same bits. */
 #ifndef ROLLSIM_SIM_CONTACT_SOLVER_H
 #define ROLLSIM_SIM_CONTACT_SOLVER_H
 
@@ -63,14 +65,15 @@ typedef struct rs_contact_problem {
      * friction row's CFM, and dWorldSetContactMaxCorrectingVel. */
     double normal_erp, normal_cfm, friction_cfm;
     double max_correcting_speed;   /* m/s */
-    double tolerance;              /* N: the largest change of a force in the last sweep */
+    double tolerance;              /* m/s: the largest change of a point's velocity after the
+                                    * step in the last sweep (a bound: |dv| + |dw| reach) */
     int max_sweeps;
     int point_count;
     rs_contact_solver_point points[RS_CONTACT_SOLVER_MAX_POINTS];
 } rs_contact_problem;
 
 /* The defaults: no points, ODE's world CFM on friction rows, ERP 0.2 and CFM 1e-5 (ODE's
- * contact defaults), no correction cap, tolerance 1e-6 N, 500 sweeps. The caller sets the body,
+ * contact defaults), no correction cap, tolerance 1e-6 m/s, 500 sweeps. The caller sets the body,
  * its mass, gravity, step and state. */
 rs_contact_problem rs_default_contact_problem(void);
 
@@ -82,7 +85,7 @@ typedef struct rs_contact_solution {
     double force[RS_CONTACT_SOLVER_MAX_POINTS][3];
     double torque[RS_CONTACT_SOLVER_MAX_POINTS][3];
     int sweeps;
-    double change;             /* N: the largest change of a force in the last sweep */
+    double change;             /* m/s: that change in the last sweep */
     bool converged;            /* change <= tolerance within max_sweeps */
 } rs_contact_solution;
 
