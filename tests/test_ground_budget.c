@@ -79,6 +79,17 @@ static void test_default_rollover_keeps_newtons_second_law(void **state)
     check_momentum(DEFAULT_SCENARIO, fast, 1);
 }
 
+/* Sustained contact stepped by rollsim's own solver (sim/contact_solver.c): its forces are
+ * booked where ODE's joint feedback was. */
+static void test_rollsim_contact_solver_keeps_newtons_second_law(void **state)
+{
+    (void)state;
+    const char *sets[] = {"settings.contact_solver=rollsim", "launch.speed=45mph"};
+    check_momentum(DEFAULT_SCENARIO, sets, 1);
+    check_momentum(DEFAULT_SCENARIO, sets, 2);
+    check_momentum(CURB_SCENARIO, sets, 1);
+}
+
 /* The curb: a second piece of ground, struck on its face. */
 static void test_curb_trip_keeps_newtons_second_law(void **state)
 {
@@ -145,6 +156,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_default_rollover_keeps_newtons_second_law),
         cmocka_unit_test(test_curb_trip_keeps_newtons_second_law),
+        cmocka_unit_test(test_rollsim_contact_solver_keeps_newtons_second_law),
         cmocka_unit_test(test_bottoming_and_arrest_keep_newtons_second_law),
         cmocka_unit_test(test_impact_share_matches_the_impact_records),
     };

@@ -167,6 +167,9 @@ static void test_default_scenario_settings_are_the_defaults(void **state)
     assert_close(s->rest_hold, d.rest_hold, 0.0);
     assert_close(s->max_time, d.max_time, 0.0);
     assert_int_equal(s->max_impacts, d.max_impacts);
+    assert_int_equal(s->friction_cone, d.friction_cone);
+    assert_int_equal(s->contact_solver, d.contact_solver);
+    assert_int_equal(s->contact_solver, RS_SOLVER_ODE);
     assert_close(s->trajectory_rate, d.trajectory_rate, 0.0);
     assert_close(s->trajectory_rate, 1000.0, 0.0);
     /* The ground: flat, J2114's level concrete (the scenario's ground.surface). */
@@ -267,6 +270,19 @@ static void test_several_sets_apply_together(void **state)
     assert_int_equal(sc->ground.default_surface, find_surface(&sc->ground, "grass"));
     assert_close(sc->settings.flight_step, 0.5e-3, 1e-15);
     free(sc);
+}
+
+/* settings.contact_solver: ode (the default) or rollsim; anything else names both. */
+static void test_set_contact_solver(void **state)
+{
+    (void)state;
+    const char *const sets[] = {"settings.contact_solver=rollsim"};
+    rs_scenario *sc = load_or_fail(DEFAULT_SCENARIO, sets, 1);
+    assert_int_equal(sc->settings.contact_solver, RS_SOLVER_ROLLSIM);
+    free(sc);
+    const char *const wrong[] = {"settings.contact_solver=lcp"};
+    expect_load_failure(DEFAULT_SCENARIO, wrong, 1,
+                        (const char *const[]){"contact_solver", "'lcp'", "ode, rollsim", NULL});
 }
 
 /* ---- unknown keys ----------------------------------------------------------------------------- */
@@ -875,6 +891,7 @@ int main(void)
         cmocka_unit_test(test_set_ground_surface),
         cmocka_unit_test(test_set_flight_step),
         cmocka_unit_test(test_several_sets_apply_together),
+        cmocka_unit_test(test_set_contact_solver),
 
         cmocka_unit_test(test_unknown_set_path_suggests_the_nearest),
         cmocka_unit_test_setup_teardown(test_unknown_key_in_a_file_names_file_line_and_nearest,

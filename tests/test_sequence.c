@@ -576,13 +576,16 @@ static void test_curb_trip(void **state)
 /* settings.friction_cone (sim/contact.c): the Ford sliding sideways at 8 m/s on its locked
  * wheels. ODE's LCP shares the friction about equally among the four tires, so the trailing
  * ones, lightly loaded, slide at more than twice mu N (the total is right); with coulomb each
- * sliding point is at mu N to within 3 %, and the slide is v^2 / (2 mu g) to 1 %. */
+ * sliding point is at mu N to within 3 %, and the slide is v^2 / (2 mu g) to 1 %. With
+ * settings.contact_solver: rollsim (sim/contact_solver.c, friction_cone not entering) every point
+ * is at mu N to the roundings in one solve, and the slide is v^2 / (2 mu g) to 1 %. */
 static void test_friction_cone(void **state)
 {
     (void)state;
-    const char *const cones[2] = {"settings.friction_cone=ode", "settings.friction_cone=coulomb"};
-    double ratio[2], travel[2];
-    for (int k = 0; k < 2; k++) {
+    const char *const cones[3] = {"settings.friction_cone=ode", "settings.friction_cone=coulomb",
+                                  "settings.contact_solver=rollsim"};
+    double ratio[3], travel[3];
+    for (int k = 0; k < 3; k++) {
         char err[512] = "";
         rs_scenario *sc = scenario_from_text(
             "type: initial\nvehicle: " FORD_SUV "\n"
@@ -598,14 +601,15 @@ static void test_friction_cone(void **state)
         double mu = sc->vehicle.parts[0].contact.sliding_friction;
         assert_int_equal(sc->vehicle.parts[0].kind, RS_PART_WHEEL);
         double expected = 8.0 * 8.0 / (2.0 * mu * sc->gravity);
-        print_message("%s: the largest |F_t| / mu N %.3f; slid %.3f m, v^2 / 2 mu g %.3f m\n",
+        print_message("%s: the largest |F_t| / mu N %.6f; slid %.3f m, v^2 / 2 mu g %.3f m\n",
                       cones[k], ratio[k], travel[k], expected);
-        if (k == 1) assert_close(travel[k], expected, 0.01 * expected);
+        if (k >= 1) assert_close(travel[k], expected, 0.01 * expected);
         rs_run_free(&run);
         free(sc);
     }
     assert_true(ratio[0] > 2.0);
     assert_true(ratio[1] < 1.03);
+    assert_true(ratio[2] < 1.0 + 1e-9);
 }
 
 static void test_curb_trip_carries_the_sedan_over_at_some_speeds(void **state)
