@@ -307,6 +307,8 @@ static void solve_within_the_cones(run_context *c, const rs_body_state *s, doubl
     }
 }
 
+_Static_assert(MAX_CONTACTS <= RS_CONTACT_SOLVER_MAX_POINTS, "a step's points fit the solver");
+
 /* The convergence test of rollsim's contact solver: no contact point's velocity after the step
  * changed by more than this in its last sweep (m/s). */
 #define SOLVER_TOLERANCE 1e-6
@@ -316,7 +318,8 @@ static void solve_within_the_cones(run_context *c, const rs_body_state *s, doubl
  * as add_contact_joint gives it to ODE, each point's first guess its force in the step before
  * (none for a part that was not in it). */
 static void set_up_problem(const run_context *c, const rs_body_state *s, double h,
-                           const contact_point *points, int count, rs_contact_problem *p)
+                           const contact_point *points, int count, rs_contact_problem *p,
+                           rs_contact_solver_point solver_points[MAX_CONTACTS])
 {
     *p = rs_default_contact_problem();
     p->body = &c->free_body;
@@ -335,9 +338,10 @@ static void set_up_problem(const run_context *c, const rs_body_state *s, double 
     p->tolerance = SOLVER_TOLERANCE;
     p->max_sweeps = SOLVER_SWEEPS;
     p->point_count = count;
+    p->points = solver_points;
     for (int i = 0; i < count; i++) {
         const contact_point *cp = &points[i];
-        rs_contact_solver_point *sp = &p->points[i];
+        rs_contact_solver_point *sp = &solver_points[i];
         memcpy(sp->position, cp->position, sizeof sp->position);
         memcpy(sp->normal, cp->normal, sizeof sp->normal);
         sp->depth = cp->depth;
@@ -356,8 +360,9 @@ static void solve_in_one(run_context *c, const rs_body_state *s, double h,
                          const contact_point *points, int count, rs_body_state *after)
 {
     rs_contact_problem problem;
+    rs_contact_solver_point solver_points[MAX_CONTACTS];
     rs_contact_solution solution;
-    set_up_problem(c, s, h, points, count, &problem);
+    set_up_problem(c, s, h, points, count, &problem, solver_points);
     int status = rs_contact_solve(&problem, &solution);
     assert(status == 0);   /* the problem is made here: count <= MAX_CONTACTS, h > 0 */
     (void)status;

@@ -21,10 +21,14 @@ typedef struct point_rows {
     double moment[3][3];          /* J's angular part: arm x direction */
     double turning[3][3];         /* I^-1 (arm x direction): M^-1 J^T's angular part */
     double block[3][3];           /* W's diagonal block, plus cfm / h on its diagonal */
+    double normal_inverse;        /* 1 / block[0][0] */
+    double stick[2][2];           /* the tangential pair's block G, inverted */
+    double scaled[2][2];          /* S G S, S = diag(mu): G in the cone's scaled coordinates */
     double rhs[3];                /* c / h - J (v / h + M^-1 f_ext) */
     double cfm[3];                /* cfm / h of each row */
     double mu[2];                 /* the cone's radii along t1 and t2, per newton of N */
     double force[3];              /* lambda: N, t1 and t2 components, N */
+    double sigma;                 /* sliding: the multiplier of slide_on_the_cone's last root */
 } point_rows;
 
 typedef struct body_motion {
@@ -41,6 +45,7 @@ rs_contact_problem rs_default_contact_problem(void)
     p.max_correcting_speed = INFINITY;
     p.tolerance = 1e-6;
     p.max_sweeps = 500;
+    p.points = NULL;
     return p;
 }
 
@@ -109,6 +114,16 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
         r->rhs[a] = c * h_inverse - (rs_dot(r->direction[a], free->linear) +
                                      rs_dot(r->moment[a], free->angular));
     }
+    r->normal_inverse = 1.0 / r->block[NORMAL][NORMAL];
+    r->sigma = 0.0;
+    double g00 = r->block[1][1], g01 = r->block[1][2], g10 = r->block[2][1], g11 = r->block[2][2];
+    double det_inverse = 1.0 / (g00 * g11 - g01 * g10);
+    r->stick[0][0] = g11 * det_inverse;
+    r->stick[0][1] = -g01 * det_inverse;
+    r->stick[1][0] = -g10 * det_inverse;
+    r->stick[1][1] = g00 * det_inverse;
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++) r->scaled[a][b] = r->mu[a] * r->block[1 + a][1 + b] * r->mu[b];
 }
 
 /* The velocity change, per second, that a change of a point's force makes: u += M^-1 J^T d. */
@@ -137,28 +152,32 @@ static void clamp_to_cone(const point_rows *r, double force[3])
 }
 
 /* The sliding force of a 2-D tangential problem in the cone's scaled coordinates y = F / mu:
- * slip s = G y + q, |y| = radius with s opposite y, i.e. (G + sigma I) y = -q for the sigma >= 0
- * that makes |y| the radius (|y| falls with sigma; Newton's method on 1 / |y|, which is concave
- * in sigma, comes to the root from below without overshooting it). Called only when the stick
- * solution -G^-1 q lies outside the radius. */
+ * slip s = G y + q, |y| = radius with s opposite y, i.e. (G + sigma I) y = -q for the sigma > 0
+ * that makes |y| the radius (|y| falls with sigma). Newton's method on 1 / |y|, which is concave
+ * in sigma (More and Sorensen's trust-region step): from below the root it rises to it without
+ * passing it, from above it lands below it in one step. It starts from *sigma, the point's root
+ * of the sweep before, and leaves the root there. Called only when the stick solution -G^-1 q
+ * lies outside the radius (the root is then above 0). */
 static void slide_on_the_cone(const double G[2][2], const double q[2], double radius,
-                              double y[2])
+                              double *sigma, double y[2])
 {
-    double sigma = 0.0, length = 0.0;
-    for (int iteration = 0; iteration < 60; iteration++) {
-        double a = G[0][0] + sigma, b = G[0][1], d = G[1][1] + sigma;
-        double det = a * d - b * b;
-        y[0] = -(d * q[0] - b * q[1]) / det;
-        y[1] = -(a * q[1] - b * q[0]) / det;
-        length = sqrt(y[0] * y[0] + y[1] * y[1]);
-        if (fabs(length - radius) <= 1e-13 * radius) break;
-        /* d|y| / d sigma = -(y . (G + sigma I)^-1 y) / |y| */
-        double z0 = (d * y[0] - b * y[1]) / det, z1 = (a * y[1] - b * y[0]) / det;
-        double slope = -(y[0] * z0 + y[1] * z1) / length;
-        double next = sigma + (length / slope) * (1.0 - length / radius);
-        if (!(next > sigma)) break;   /* rounding: no further progress */
-        sigma = next;
+    double s = *sigma, length = 0.0, radius_inverse = 1.0 / radius;
+    for (int iteration = 0; iteration < 40; iteration++) {
+        double a = G[0][0] + s, b = G[0][1], d = G[1][1] + s;
+        double det_inverse = 1.0 / (a * d - b * b);
+        y[0] = -(d * q[0] - b * q[1]) * det_inverse;
+        y[1] = -(a * q[1] - b * q[0]) * det_inverse;
+        double length2 = y[0] * y[0] + y[1] * y[1];
+        length = sqrt(length2);
+        if (fabs(length - radius) <= 1e-12 * radius) break;
+        /* y . (G + sigma I)^-1 y: -|y| d|y| / d sigma */
+        double z0 = (d * y[0] - b * y[1]) * det_inverse, z1 = (a * y[1] - b * y[0]) * det_inverse;
+        double next = s + length2 / (y[0] * z0 + y[1] * z1) * (length - radius) * radius_inverse;
+        if (next < 0.0) next = 0.0;   /* from above, below 0: the root is above it */
+        if (next == s) break;         /* rounding: no further progress */
+        s = next;
     }
+    *sigma = s;
     double scale = length > 0.0 ? radius / length : 0.0;   /* exactly on the edge */
     y[0] *= scale;
     y[1] *= scale;
@@ -167,7 +186,7 @@ static void slide_on_the_cone(const double G[2][2], const double q[2], double ra
 /* The tangential forces of one point for its normal force, the others' held: the slip of its two
  * rows is w = slip + G (F - F0), F0 its forces before. Sticking if that is possible within the
  * cone, else sliding on its edge with the force opposite the slip (maximal dissipation). */
-static void solve_tangential(const point_rows *r, const double slip[2], double tangential[2])
+static void solve_tangential(point_rows *r, const double slip[2], double tangential[2])
 {
     double N = r->force[NORMAL], mu1 = r->mu[0], mu2 = r->mu[1];
     double G[2][2] = {{r->block[1][1], r->block[1][2]}, {r->block[2][1], r->block[2][2]}};
@@ -184,9 +203,8 @@ static void solve_tangential(const point_rows *r, const double slip[2], double t
         tangential[k] = f > bound ? bound : (f < -bound ? -bound : f);
         return;
     }
-    double det = G[0][0] * G[1][1] - G[0][1] * G[1][0];
-    double stick[2] = {-(G[1][1] * q[0] - G[0][1] * q[1]) / det,
-                       -(G[0][0] * q[1] - G[1][0] * q[0]) / det};
+    double stick[2] = {-(r->stick[0][0] * q[0] + r->stick[0][1] * q[1]),
+                       -(r->stick[1][0] * q[0] + r->stick[1][1] * q[1])};
     double s0 = stick[0] / mu1, s1 = stick[1] / mu2;
     if (s0 * s0 + s1 * s1 <= N * N) {
         tangential[0] = stick[0];
@@ -194,10 +212,8 @@ static void solve_tangential(const point_rows *r, const double slip[2], double t
         return;
     }
     /* y = S^-1 F with S = diag(mu1, mu2): the slip's scaled form S w = (S G S) y + S q */
-    double Gs[2][2] = {{mu1 * G[0][0] * mu1, mu1 * G[0][1] * mu2},
-                       {mu2 * G[1][0] * mu1, mu2 * G[1][1] * mu2}};
     double qs[2] = {mu1 * q[0], mu2 * q[1]}, y[2];
-    slide_on_the_cone(Gs, qs, N, y);
+    slide_on_the_cone(r->scaled, qs, N, &r->sigma, y);
     tangential[0] = mu1 * y[0];
     tangential[1] = mu2 * y[1];
 }
@@ -209,7 +225,7 @@ static void relax_point(point_rows *r, double inverse_mass, body_motion *u)
     for (int k = 0; k < 3; k++)
         w[k] = rs_dot(r->direction[k], u->linear) + rs_dot(r->moment[k], u->angular) +
                r->cfm[k] * r->force[k] - r->rhs[k];
-    double normal = r->force[NORMAL] - w[NORMAL] / r->block[NORMAL][NORMAL];
+    double normal = r->force[NORMAL] - w[NORMAL] * r->normal_inverse;
     if (!(normal > 0.0)) normal = 0.0;
     change[NORMAL] = normal - r->force[NORMAL];
     r->force[NORMAL] = normal;
@@ -301,7 +317,7 @@ static void advance_body(const rs_contact_problem *p, const rs_free_body_frame *
 int rs_contact_solve(const rs_contact_problem *p, rs_contact_solution *s)
 {
     if (!p->body || !(p->mass > 0.0) || !(p->step > 0.0) || p->point_count < 0 ||
-        p->point_count > RS_CONTACT_SOLVER_MAX_POINTS)
+        p->point_count > RS_CONTACT_SOLVER_MAX_POINTS || (p->point_count > 0 && !p->points))
         return -1;
     if (p->point_count == 0) {
         free_flight(p, s);

@@ -69,7 +69,7 @@ typedef struct rs_contact_problem {
                                     * step in the last sweep (a bound: |dv| + |dw| reach) */
     int max_sweeps;
     int point_count;
-    rs_contact_solver_point points[RS_CONTACT_SOLVER_MAX_POINTS];
+    const rs_contact_solver_point *points;   /* point_count of them, the caller's */
 } rs_contact_problem;
 
 /* The defaults: no points, ODE's world CFM on friction rows, ERP 0.2 and CFM 1e-5 (ODE's

@@ -39,32 +39,40 @@ static void box_mass(dMass *m)
     dMassSetParameters(m, MASS, 0, 0, 0, I[0][0], I[1][1], I[2][2], I[0][1], I[0][2], I[1][2]);
 }
 
-/* A problem for the box in state (x, q, v, w), with the default soft contact. */
-static rs_contact_problem box_problem(const rs_free_body *body, const double x[3],
-                                      const double q[4], const double v[3], const double w[3])
+/* A problem for the box and the points it holds. */
+typedef struct box_case {
+    rs_contact_problem p;
+    rs_contact_solver_point points[8];
+} box_case;
+
+/* The box in state (x, q, v, w), no points yet, with the default soft contact. */
+static void box_problem(box_case *b, const rs_free_body *body, const double x[3],
+                        const double q[4], const double v[3], const double w[3])
 {
-    rs_contact_problem p = rs_default_contact_problem();
-    p.body = body;
-    p.mass = MASS;
-    p.gravity = GRAVITY;
-    p.step = STEP;
-    memcpy(p.position, x, sizeof p.position);
-    memcpy(p.orientation, q, sizeof p.orientation);
-    memcpy(p.velocity, v, sizeof p.velocity);
-    memcpy(p.angular_velocity, w, sizeof p.angular_velocity);
-    p.normal_erp = STEP * STIFFNESS / (STEP * STIFFNESS + DAMPING);
-    p.normal_cfm = 1.0 / (STEP * STIFFNESS + DAMPING);
-    p.max_correcting_speed = CORRECTION_SPEED;
-    return p;
+    rs_contact_problem *p = &b->p;
+    *p = rs_default_contact_problem();
+    p->body = body;
+    p->mass = MASS;
+    p->gravity = GRAVITY;
+    p->step = STEP;
+    memcpy(p->position, x, sizeof p->position);
+    memcpy(p->orientation, q, sizeof p->orientation);
+    memcpy(p->velocity, v, sizeof p->velocity);
+    memcpy(p->angular_velocity, w, sizeof p->angular_velocity);
+    p->normal_erp = STEP * STIFFNESS / (STEP * STIFFNESS + DAMPING);
+    p->normal_cfm = 1.0 / (STEP * STIFFNESS + DAMPING);
+    p->max_correcting_speed = CORRECTION_SPEED;
+    p->points = b->points;
 }
 
 /* A point of the level ground under the body-frame point `corner` of the problem's pose. */
-static void add_ground_point(rs_contact_problem *p, const double corner[3], double mu)
+static void add_ground_point(box_case *b, const double corner[3], double mu)
 {
+    rs_contact_problem *p = &b->p;
     double R[9], arm[3];
     rs_quat_to_matrix(p->orientation, R);
     rs_rotate(R, corner, arm);
-    rs_contact_solver_point *cp = &p->points[p->point_count++];
+    rs_contact_solver_point *cp = &b->points[p->point_count++];
     memset(cp, 0, sizeof *cp);
     rs_scale_add(p->position, 1.0, arm, cp->position);
     cp->normal[2] = 1.0;
@@ -73,11 +81,11 @@ static void add_ground_point(rs_contact_problem *p, const double corner[3], doub
 }
 
 /* The four corners of the bottom face at x = front and -rear, y = +-0.9. */
-static void add_corners(rs_contact_problem *p, double front, double rear, double mu)
+static void add_corners(box_case *b, double front, double rear, double mu)
 {
     const double corners[4][3] = {{front, 0.9, -HALF_HEIGHT}, {front, -0.9, -HALF_HEIGHT},
                                   {-rear, 0.9, -HALF_HEIGHT}, {-rear, -0.9, -HALF_HEIGHT}};
-    for (int i = 0; i < 4; i++) add_ground_point(p, corners[i], mu);
+    for (int i = 0; i < 4; i++) add_ground_point(b, corners[i], mu);
 }
 
 /* ---- ODE's step of the same problem ------------------------------------------------------ */
@@ -153,8 +161,9 @@ static void solve_ok(const rs_contact_problem *p, rs_contact_solution *s)
 }
 
 /* The problem's state moved to the solution's, the points to follow (rebuilt by the caller). */
-static void advance(rs_contact_problem *p, const rs_contact_solution *s)
+static void advance(box_case *b, const rs_contact_solution *s)
 {
+    rs_contact_problem *p = &b->p;
     memcpy(p->position, s->position, sizeof p->position);
     memcpy(p->orientation, s->orientation, sizeof p->orientation);
     memcpy(p->velocity, s->velocity, sizeof p->velocity);
@@ -199,10 +208,11 @@ static void test_no_points_is_the_free_body_step(void **state)
         double q[4] = {cos(a), sin(a) * 0.6, sin(a) * 0.48, sin(a) * 0.64};
         double x[3] = {0.1 * i, -2.0, 1.2}, v[3] = {13.0, -0.5 * i, 1.0 - 0.1 * i};
         double w[3] = {-4.0 + 0.05 * i, 1.5, 0.02 * i};
-        rs_contact_problem p = box_problem(&body, x, q, v, w);
-        p.step = h;
+        box_case b;
+        box_problem(&b, &body, x, q, v, w);
+        b.p.step = h;
         rs_contact_solution s;
-        solve_ok(&p, &s);
+        solve_ok(&b.p, &s);
         double q_free[4], w_free[3], x_free[3], v_free[3];
         rs_free_body_turn(&body, q, w, h, q_free, w_free);
         for (int k = 0; k < 3; k++) {   /* sim/flight.c's seq_flight_step */
@@ -233,13 +243,15 @@ static void test_frictionless_step_is_odes(void **state)
     double v[3] = {2.0, -1.0, -0.8}, w[3] = {0.5, -0.9, 0.3};
     double length = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (int k = 0; k < 4; k++) q[k] /= length;
-    rs_contact_problem p = box_problem(&body, x, q, v, w);
-    p.tolerance = 1e-13;
-    add_corners(&p, 2.3, 2.3, 0.0);
-    p.points[0].depth = 0.2;   /* past the cap: c = 0.1 m/s */
+    box_case b;
+    box_problem(&b, &body, x, q, v, w);
+    const rs_contact_problem *p = &b.p;
+    b.p.tolerance = 1e-13;
+    add_corners(&b, 2.3, 2.3, 0.0);
+    b.points[0].depth = 0.2;   /* past the cap: c = 0.1 m/s */
     rs_contact_solution ours, ode;
-    solve_ok(&p, &ours);
-    ode_step(&p, false, &ode);
+    solve_ok(p, &ours);
+    ode_step(p, false, &ode);
     for (int k = 0; k < 3; k++) {
         assert_close(ours.velocity[k], ode.velocity[k], 1e-9);
         assert_close(ours.angular_velocity[k], ode.angular_velocity[k], 1e-9);
@@ -247,7 +259,7 @@ static void test_frictionless_step_is_odes(void **state)
     }
     for (int k = 0; k < 4; k++) assert_close(ours.orientation[k], ode.orientation[k], 1e-11);
     int pushing = 0;
-    for (int i = 0; i < p.point_count; i++) {
+    for (int i = 0; i < p->point_count; i++) {
         pushing += ode.force[i][2] > 1.0;
         for (int k = 0; k < 3; k++) {
             assert_close(ours.force[i][k], ode.force[i][k], 1e-6 * MASS * GRAVITY);
@@ -268,14 +280,15 @@ static void test_box_settles_to_the_spring_depth(void **state)
     rs_free_body body;
     rs_free_body_init(&body, &mass);
     const double x0[3] = {0.0, 0.0, HALF_HEIGHT}, q0[4] = {1.0, 0.0, 0.0, 0.0}, zero[3] = {0};
-    rs_contact_problem ours = box_problem(&body, x0, q0, zero, zero);
-    rs_contact_problem ode = ours;
+    box_case ours, ode;
+    box_problem(&ours, &body, x0, q0, zero, zero);
+    box_problem(&ode, &body, x0, q0, zero, zero);
     rs_contact_solution s, o;
     for (int step = 0; step < 300; step++) {
         add_corners(&ours, 2.3, 2.3, 0.7);
         add_corners(&ode, 2.3, 2.3, 0.7);
-        solve_ok(&ours, &s);
-        ode_step(&ode, true, &o);
+        solve_ok(&ours.p, &s);
+        ode_step(&ode.p, true, &o);
         if (step < 299) {
             advance(&ours, &s);
             advance(&ode, &o);
@@ -308,24 +321,26 @@ static void slide(bool with_ode, double *distance, double *least_ratio, double *
     const double settled = MASS * GRAVITY / (4.0 * STIFFNESS);
     const double x0[3] = {0.0, 0.0, HALF_HEIGHT - settled}, q0[4] = {1.0, 0.0, 0.0, 0.0};
     const double v0[3] = {0.0, 3.0, 0.0}, zero[3] = {0};
-    rs_contact_problem p = box_problem(&body, x0, q0, v0, zero);
+    box_case b;
+    box_problem(&b, &body, x0, q0, v0, zero);
+    const rs_contact_problem *p = &b.p;
     rs_contact_solution s;
     *least_ratio = INFINITY;
     *most_ratio = 0.0;
-    for (int step = 0; step < 200 && p.velocity[1] > 0.0; step++) {
-        add_corners(&p, 1.6, 0.8, 0.7);
-        if (with_ode) ode_step(&p, true, &s);
-        else solve_ok(&p, &s);
+    for (int step = 0; step < 200 && p->velocity[1] > 0.0; step++) {
+        add_corners(&b, 1.6, 0.8, 0.7);
+        if (with_ode) ode_step(p, true, &s);
+        else solve_ok(p, &s);
         for (int i = 0; i < 4 && s.velocity[1] > 0.2; i++) {
-            double normal, ratio = cone_ratio(&p, &s, i, &normal);
+            double normal, ratio = cone_ratio(p, &s, i, &normal);
             if (!(normal > 0.01 * MASS * GRAVITY)) continue;   /* lifted: no friction */
             *least_ratio = fmin(*least_ratio, ratio);
             *most_ratio = fmax(*most_ratio, ratio);
             assert_true(s.force[i][1] < 0.0);   /* against the slide */
         }
-        advance(&p, &s);
+        advance(&b, &s);
     }
-    *distance = p.position[1];
+    *distance = p->position[1];
 }
 
 static void test_sliding_friction_is_coulombs_at_every_point(void **state)
@@ -358,14 +373,15 @@ static void test_a_holding_point_is_odes(void **state)
     rs_free_body_init(&body, &mass);
     const double x[3] = {0.0, 0.0, 0.498}, q[4] = {1.0, 0.0, 0.0, 0.0};
     const double v[3] = {0.003, -0.002, -0.01}, w[3] = {0.0, 0.0, 0.0};
-    rs_contact_problem p = box_problem(&body, x, q, v, w);
-    p.tolerance = 1e-13;
+    box_case b;
+    box_problem(&b, &body, x, q, v, w);
+    b.p.tolerance = 1e-13;
     const double corner[3] = {0.3, 0.2, -HALF_HEIGHT};
-    add_ground_point(&p, corner, 0.7);
+    add_ground_point(&b, corner, 0.7);
     rs_contact_solution ours, ode;
-    solve_ok(&p, &ours);
-    ode_step(&p, true, &ode);
-    double normal, ratio = cone_ratio(&p, &ours, 0, &normal);
+    solve_ok(&b.p, &ours);
+    ode_step(&b.p, true, &ode);
+    double normal, ratio = cone_ratio(&b.p, &ours, 0, &normal);
     print_message("holding: |F_t| / mu N %.4f, N %.1f N\n", ratio, normal);
     assert_true(normal > 1000.0 && ratio < 0.9);   /* it holds, well inside its cone */
     for (int k = 0; k < 3; k++) {
@@ -387,15 +403,16 @@ static void test_a_rolling_point_has_an_elliptic_cone(void **state)
     rs_free_body_init(&body, &mass);
     const double x[3] = {0.0, 0.0, 0.495}, q[4] = {1.0, 0.0, 0.0, 0.0};
     const double v[3] = {4.0, 3.0, 0.0}, w[3] = {0.0, 0.0, 0.0};
-    rs_contact_problem p = box_problem(&body, x, q, v, w);
-    add_corners(&p, 2.3, 2.3, 0.7);
-    for (int i = 0; i < p.point_count; i++) {
-        p.points[i].rolling[0] = 1.0;
-        p.points[i].rolling_friction = 0.015;
+    box_case b;
+    box_problem(&b, &body, x, q, v, w);
+    add_corners(&b, 2.3, 2.3, 0.7);
+    for (int i = 0; i < b.p.point_count; i++) {
+        b.points[i].rolling[0] = 1.0;
+        b.points[i].rolling_friction = 0.015;
     }
     rs_contact_solution s;
-    solve_ok(&p, &s);
-    for (int i = 0; i < p.point_count; i++) {
+    solve_ok(&b.p, &s);
+    for (int i = 0; i < b.p.point_count; i++) {
         double N = s.force[i][2], along = s.force[i][0] / 0.015, across = s.force[i][1] / 0.7;
         assert_true(N > 0.0 && s.force[i][0] < 0.0 && s.force[i][1] < 0.0);
         assert_close(sqrt(along * along + across * across), N, 1e-9 * N);
