@@ -169,7 +169,7 @@ static void slide_on_the_cone(const double G[2][2], const double q[2], double ra
         y[1] = -(a * q[1] - b * q[0]) * det_inverse;
         double length2 = y[0] * y[0] + y[1] * y[1];
         length = sqrt(length2);
-        if (fabs(length - radius) <= 1e-12 * radius) break;
+        if (fabs(length - radius) <= 1e-9 * radius) break;
         /* y . (G + sigma I)^-1 y: -|y| d|y| / d sigma */
         double z0 = (d * y[0] - b * y[1]) * det_inverse, z1 = (a * y[1] - b * y[0]) * det_inverse;
         double next = s + length2 / (y[0] * z0 + y[1] * z1) * (length - radius) * radius_inverse;
