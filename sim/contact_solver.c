@@ -27,6 +27,7 @@ typedef struct point_rows {
     double rhs[3];                /* c / h - J (v / h + M^-1 f_ext) */
     double cfm[3];                /* cfm / h of each row */
     double mu[2];                 /* the cone's radii along t1 and t2, per newton of N */
+    double mu_inverse[2];         /* 1 / mu (0 for a mu of 0) */
     double force[3];              /* lambda: N, t1 and t2 components, N */
     double sigma;                 /* sliding: the multiplier of slide_on_the_cone's last root */
 } point_rows;
@@ -96,6 +97,7 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
     bool rolling = rs_norm(cp->rolling) > 0.0;
     r->mu[0] = rolling ? cp->rolling_friction : cp->friction;
     r->mu[1] = cp->friction;
+    for (int k = 0; k < 2; k++) r->mu_inverse[k] = r->mu[k] > 0.0 ? 1.0 / r->mu[k] : 0.0;
     for (int k = 0; k < 3; k++) {
         rs_cross(arm, r->direction[k], r->moment[k]);
         padded_times(frame->inverse_inertia, r->moment[k], r->turning[k]);
@@ -205,7 +207,7 @@ static void solve_tangential(point_rows *r, const double slip[2], double tangent
     }
     double stick[2] = {-(r->stick[0][0] * q[0] + r->stick[0][1] * q[1]),
                        -(r->stick[1][0] * q[0] + r->stick[1][1] * q[1])};
-    double s0 = stick[0] / mu1, s1 = stick[1] / mu2;
+    double s0 = stick[0] * r->mu_inverse[0], s1 = stick[1] * r->mu_inverse[1];
     if (s0 * s0 + s1 * s1 <= N * N) {
         tangential[0] = stick[0];
         tangential[1] = stick[1];
