@@ -310,8 +310,10 @@ static void solve_within_the_cones(run_context *c, const rs_body_state *s, doubl
 _Static_assert(MAX_CONTACTS <= RS_CONTACT_SOLVER_MAX_POINTS, "a step's points fit the solver");
 
 /* The convergence test of rollsim's contact solver: no contact point's velocity after the step
- * changed by more than this in its last sweep (m/s). */
-#define SOLVER_TOLERANCE 1e-6
+ * changed by more than this in its last sweep (m/s; a step's weight is g h = 0.1 m/s of it). At
+ * 1e-6 m/s, 142 of the contact steps of tools/fidelity.py's 364 runs took all 500 sweeps, each
+ * then within 1.2e-5 m/s; at 1e-5 none of them did. */
+#define SOLVER_TOLERANCE 1e-5
 #define SOLVER_SWEEPS 500
 
 /* The contact problem of the step from s: ODE's soft terms for the step, the points' friction

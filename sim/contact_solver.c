@@ -29,7 +29,7 @@ typedef struct point_rows {
     double mu[2];                 /* the cone's radii along t1 and t2, per newton of N */
     double mu_inverse[2];         /* 1 / mu (0 for a mu of 0) */
     double force[3];              /* lambda: N, t1 and t2 components, N */
-    double sigma;                 /* sliding: the multiplier of slide_on_the_cone's last root */
+    double slide_step;            /* 1 / the largest eigenvalue of `scaled` */
 } point_rows;
 
 typedef struct body_motion {
@@ -44,7 +44,7 @@ rs_contact_problem rs_default_contact_problem(void)
     p.normal_cfm = RS_ODE_WORLD_CFM;
     p.friction_cfm = RS_ODE_WORLD_CFM;
     p.max_correcting_speed = INFINITY;
-    p.tolerance = 1e-6;
+    p.tolerance = 1e-5;
     p.max_sweeps = 500;
     p.points = NULL;
     return p;
@@ -117,7 +117,6 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
                                      rs_dot(r->moment[a], free->angular));
     }
     r->normal_inverse = 1.0 / r->block[NORMAL][NORMAL];
-    r->sigma = 0.0;
     double g00 = r->block[1][1], g01 = r->block[1][2], g10 = r->block[2][1], g11 = r->block[2][2];
     double det_inverse = 1.0 / (g00 * g11 - g01 * g10);
     r->stick[0][0] = g11 * det_inverse;
@@ -126,6 +125,8 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
     r->stick[1][1] = g00 * det_inverse;
     for (int a = 0; a < 2; a++)
         for (int b = 0; b < 2; b++) r->scaled[a][b] = r->mu[a] * r->block[1 + a][1 + b] * r->mu[b];
+    double a = r->scaled[0][0], b = r->scaled[0][1], d = r->scaled[1][1];
+    r->slide_step = 1.0 / (0.5 * (a + d) + sqrt(0.25 * (a - d) * (a - d) + b * b));
 }
 
 /* The velocity change, per second, that a change of a point's force makes: u += M^-1 J^T d. */
@@ -153,42 +154,16 @@ static void clamp_to_cone(const point_rows *r, double force[3])
         for (int k = 0; k < 2; k++) force[TANGENT1 + k] *= reach > 0.0 ? n / reach : 0.0;
 }
 
-/* The sliding force of a 2-D tangential problem in the cone's scaled coordinates y = F / mu:
- * slip s = G y + q, |y| = radius with s opposite y, i.e. (G + sigma I) y = -q for the sigma > 0
- * that makes |y| the radius (|y| falls with sigma). Newton's method on 1 / |y|, which is concave
- * in sigma (More and Sorensen's trust-region step): from below the root it rises to it without
- * passing it, from above it lands below it in one step. It starts from *sigma, the point's root
- * of the sweep before, and leaves the root there. Called only when the stick solution -G^-1 q
- * lies outside the radius (the root is then above 0). */
-static void slide_on_the_cone(const double G[2][2], const double q[2], double radius,
-                              double *sigma, double y[2])
-{
-    double s = *sigma, length = 0.0, radius_inverse = 1.0 / radius;
-    for (int iteration = 0; iteration < 40; iteration++) {
-        double a = G[0][0] + s, b = G[0][1], d = G[1][1] + s;
-        double det_inverse = 1.0 / (a * d - b * b);
-        y[0] = -(d * q[0] - b * q[1]) * det_inverse;
-        y[1] = -(a * q[1] - b * q[0]) * det_inverse;
-        double length2 = y[0] * y[0] + y[1] * y[1];
-        length = sqrt(length2);
-        if (fabs(length - radius) <= 1e-9 * radius) break;
-        /* y . (G + sigma I)^-1 y: -|y| d|y| / d sigma */
-        double z0 = (d * y[0] - b * y[1]) * det_inverse, z1 = (a * y[1] - b * y[0]) * det_inverse;
-        double next = s + length2 / (y[0] * z0 + y[1] * z1) * (length - radius) * radius_inverse;
-        if (next < 0.0) next = 0.0;   /* from above, below 0: the root is above it */
-        if (next == s) break;         /* rounding: no further progress */
-        s = next;
-    }
-    *sigma = s;
-    double scale = length > 0.0 ? radius / length : 0.0;   /* exactly on the edge */
-    y[0] *= scale;
-    y[1] *= scale;
-}
-
-/* The tangential forces of one point for its normal force, the others' held: the slip of its two
- * rows is w = slip + G (F - F0), F0 its forces before. Sticking if that is possible within the
- * cone, else sliding on its edge with the force opposite the slip (maximal dissipation). */
-static void solve_tangential(point_rows *r, const double slip[2], double tangential[2])
+/* The tangential forces of one point for its normal force N, the others' held: the slip of its
+ * two rows is w = slip + G (F - F0), F0 its forces before. Sticking (w = 0) if that is within the
+ * cone: G's exact solution. Else a projected step on the cone's edge: in its scaled coordinates
+ * y = S^-1 F (S = diag(mu1, mu2), the cone the disc |y| <= N, the slip S w), y - S w / g put
+ * back onto the disc, g the largest eigenvalue of S G S. Its fixed point is a y on the edge with
+ * S w = -a y, a >= 0: the force opposite the slip (an ellipse's maximal dissipation; for an
+ * isotropic cone F_t = -mu N w / |w|). The step is not the exact local solution where G is not
+ * isotropic, which the sweeps make up for: a Newton root for the exact one (tried) cost more in
+ * the divisions and roots of its iterations than the sweeps it saved. */
+static void solve_tangential(const point_rows *r, const double slip[2], double tangential[2])
 {
     double N = r->force[NORMAL], mu1 = r->mu[0], mu2 = r->mu[1];
     double G[2][2] = {{r->block[1][1], r->block[1][2]}, {r->block[2][1], r->block[2][2]}};
@@ -213,11 +188,12 @@ static void solve_tangential(point_rows *r, const double slip[2], double tangent
         tangential[1] = stick[1];
         return;
     }
-    /* y = S^-1 F with S = diag(mu1, mu2): the slip's scaled form S w = (S G S) y + S q */
-    double qs[2] = {mu1 * q[0], mu2 * q[1]}, y[2];
-    slide_on_the_cone(r->scaled, qs, N, &r->sigma, y);
-    tangential[0] = mu1 * y[0];
-    tangential[1] = mu2 * y[1];
+    double y[2] = {old[0] * r->mu_inverse[0] - mu1 * slip[0] * r->slide_step,
+                   old[1] * r->mu_inverse[1] - mu2 * slip[1] * r->slide_step};
+    double length = sqrt(y[0] * y[0] + y[1] * y[1]);
+    double onto = length > N ? N / length : 1.0;
+    tangential[0] = mu1 * y[0] * onto;
+    tangential[1] = mu2 * y[1] * onto;
 }
 
 /* One Gauss-Seidel step on a point's block. */

@@ -23,9 +23,9 @@
  * force the point of it whose outward normal the slip is (maximal dissipation).
  *
  * The solver is projected Gauss-Seidel over the points' 3x3 blocks of A, in the points' order:
- * each block its normal row (projected onto N >= 0) and then its tangential pair, solved exactly
- * for that N (the stick solution if it lies in the cone, else the point of the cone's edge
- * where the slip opposes the force: a one-dimensional root, found by Newton's method). It
+ * each block its normal row (projected onto N >= 0) and then its tangential pair for that N: the
+ * exact stick solution if it lies in the cone, else a projected step onto the cone's edge whose
+ * fixed point has the force opposite the slip (sim/contact_solver.c, solve_tangential). It
  * sweeps until no point's velocity after the step changed by more than `tolerance` in a sweep,
  * or `max_sweeps`. (Not the forces: where points hold, the forces that push them against each
  * other are not determined by the body's motion, and Gauss-Seidel drifts along them slowly.)
@@ -72,9 +72,10 @@ typedef struct rs_contact_problem {
     const rs_contact_solver_point *points;   /* point_count of them, the caller's */
 } rs_contact_problem;
 
-/* The defaults: no points, ODE's world CFM on friction rows, ERP 0.2 and CFM 1e-5 (ODE's
- * contact defaults), no correction cap, tolerance 1e-6 m/s, 500 sweeps. The caller sets the body,
- * its mass, gravity, step and state. */
+/* The defaults: no points; ODE's world ERP 0.2 and CFM 1e-10 on every row (what a contact joint
+ * without dContactSoftERP and dContactSoftCFM gets) and no cap on the correction (ODE's
+ * dInfinity); tolerance 1e-5 m/s, 500 sweeps. The caller sets the body, its mass, gravity, step
+ * and state, and the points. */
 rs_contact_problem rs_default_contact_problem(void);
 
 typedef struct rs_contact_solution {

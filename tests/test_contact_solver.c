@@ -182,6 +182,32 @@ static double cone_ratio(const rs_contact_problem *p, const rs_contact_solution 
     return rs_norm(ft) / (p->points[i].friction * fn);
 }
 
+/* Point i's slip after the step: its tangential velocity then, J_t v+ (the arm the step
+ * started from). */
+static void slip_after(const rs_contact_problem *p, const rs_contact_solution *s, int i,
+                       double slip[3])
+{
+    const rs_contact_solver_point *cp = &p->points[i];
+    double arm[3], spin[3];
+    rs_sub(cp->position, p->position, arm);
+    rs_cross(s->angular_velocity, arm, spin);
+    rs_scale_add(s->velocity, 1.0, spin, slip);
+    rs_scale_add(slip, -rs_dot(slip, cp->normal), cp->normal, slip);
+}
+
+/* The angle between point i's friction force and the opposite of its slip after the step, rad;
+ * 0 where it holds (slips under 1 mm/s). */
+static double against_the_slip(const rs_contact_problem *p, const rs_contact_solution *s, int i)
+{
+    const rs_contact_solver_point *cp = &p->points[i];
+    double slip[3], ft[3];
+    slip_after(p, s, i, slip);
+    rs_scale_add(s->force[i], -rs_dot(s->force[i], cp->normal), cp->normal, ft);
+    if (rs_norm(slip) < 1e-3) return 0.0;
+    double cosine = -rs_dot(slip, ft) / (rs_norm(slip) * rs_norm(ft));
+    return acos(fmin(1.0, cosine));
+}
+
 /* ---- the tests --------------------------------------------------------------------------- */
 
 /* ODE's world CFM, which its friction rows keep, is what the solver's default says it is. */
@@ -307,7 +333,8 @@ static void test_box_settles_to_the_spring_depth(void **state)
 
 /* The box sliding sideways at 3 m/s on 4 points of unequal load (the CG 0.8 m from the rear
  * points, 1.6 m from the front ones; the slide's friction below the CG moves load to the
- * leading side): every point's friction is mu N to 1e-3, opposite its slip; the slide is
+ * leading side): every point's friction is mu N to 1e-3, opposite its slip after the step to
+ * 1 mrad; the slide is
  * v^2 / (2 mu g) to 1 % (Coulomb: the total is mu m g), as the step's semi-implicit Euler
  * integrates it. ODE's steps of the same (its friction
  * row along the slip, as sim/contact.c makes it) give each point about the same share of the
@@ -337,6 +364,7 @@ static void slide(bool with_ode, double *distance, double *least_ratio, double *
             *least_ratio = fmin(*least_ratio, ratio);
             *most_ratio = fmax(*most_ratio, ratio);
             assert_true(s.force[i][1] < 0.0);   /* against the slide */
+            if (!with_ode) assert_true(against_the_slip(p, &s, i) < 1e-3);
         }
         advance(&b, &s);
     }
@@ -360,6 +388,50 @@ static void test_sliding_friction_is_coulombs_at_every_point(void **state)
     assert_close(most, 1.0, 1e-3);
     assert_close(distance, expected, 0.01 * expected);
     assert_true(ode_least < 0.9 || ode_most > 1.1);   /* ODE's shares are not Coulomb's */
+}
+
+/* The box sliding and yawing (1 and 2 m/s, 1.5 rad/s about z): each corner slips its own way,
+ * and each sliding one's friction is mu N exactly opposite its slip after the step (maximal
+ * dissipation), to 1e-4 rad at a tolerance of 1e-10 m/s, a holding one's within its cone; over
+ * 20 steps. */
+static void test_friction_opposes_each_points_own_slip(void **state)
+{
+    (void)state;
+    dMass mass;
+    box_mass(&mass);
+    rs_free_body body;
+    rs_free_body_init(&body, &mass);
+    const double x[3] = {0.0, 0.0, HALF_HEIGHT - MASS * GRAVITY / (4.0 * STIFFNESS)};
+    const double q[4] = {1.0, 0.0, 0.0, 0.0}, v[3] = {1.0, 2.0, 0.0}, w[3] = {0.0, 0.0, 1.5};
+    box_case b;
+    box_problem(&b, &body, x, q, v, w);
+    b.p.tolerance = 1e-10;
+    double worst = 0.0;
+    int sliding = 0, holding = 0;
+    for (int step = 0; step < 20; step++) {
+        add_corners(&b, 1.6, 0.8, 0.7);
+        rs_contact_solution s;
+        solve_ok(&b.p, &s);
+        for (int i = 0; i < b.p.point_count; i++) {
+            double normal, ratio = cone_ratio(&b.p, &s, i, &normal);
+            if (!(normal > 0.01 * MASS * GRAVITY)) continue;
+            double slip[3];
+            slip_after(&b.p, &s, i, slip);
+            if (rs_norm(slip) < 1e-3) {   /* holding: within its cone */
+                assert_true(ratio <= 1.0 + 1e-9);
+                holding++;
+                continue;
+            }
+            assert_close(ratio, 1.0, 1e-9);
+            sliding++;
+            worst = fmax(worst, against_the_slip(&b.p, &s, i));
+        }
+        advance(&b, &s);
+    }
+    print_message("yawing slide: %d sliding, %d holding; the largest angle between a sliding "
+                  "point's friction and its slip's opposite %.2e rad\n", sliding, holding, worst);
+    assert_true(sliding > 40);
+    assert_true(worst < 1e-4);
 }
 
 /* One point holding (slipping at 3.6 cm/s, stopped within its cone): the stick solution, which
@@ -460,6 +532,7 @@ int main(void)
         cmocka_unit_test(test_frictionless_step_is_odes),
         cmocka_unit_test(test_box_settles_to_the_spring_depth),
         cmocka_unit_test(test_sliding_friction_is_coulombs_at_every_point),
+        cmocka_unit_test(test_friction_opposes_each_points_own_slip),
         cmocka_unit_test(test_a_holding_point_is_odes),
         cmocka_unit_test(test_a_rolling_point_has_an_elliptic_cone),
         cmocka_unit_test(test_default_rollover_with_the_rollsim_solver),
