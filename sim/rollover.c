@@ -7,7 +7,8 @@
  *   clearance to the ground is checked; the first overlap is bracketed by bisection in time to
  *   settings.touchdown_tolerance.
  * - Sustained contact: ODE steps the body with gravity and contact joints (Coulomb friction) for
- *   the points of the parts that touch. Slow touchdowns land here, so a vehicle settles instead
+ *   the points of the parts that touch (or, with settings.contact_solver: rollsim, rollsim's own
+ *   step of them: sim/contact_solver.h). Slow touchdowns land here, so a vehicle settles instead
  *   of hopping on the gravity impulse of the impact model.
  * A touchdown is an impact when the contact point approaches fast enough that the impact, not the
  * weight, dominates the ground impulse: (1+e)|v_zc| >= impact_speed_ratio * g dt and

@@ -12,7 +12,7 @@
  * - sim/impact_geometry.c: the representative pose and contact geometry of an impact;
  * - sim/impact_sequence.c: the impact model of a touchdown and its impulse over its duration,
  *   bottoming, arrest and joining;
- * - sim/contact.c: sustained contact (ODE's contact joints);
+ * - sim/contact.c: sustained contact (ODE's contact joints, or sim/contact_solver.c's step);
  * - sim/outcome.c: the roll, the trip, quarter-turn segments, the trajectory and the outcome. */
 #ifndef ROLLSIM_SIM_ROLLOVER_INTERNAL_H
 #define ROLLSIM_SIM_ROLLOVER_INTERNAL_H
