@@ -330,10 +330,7 @@ static void set_up_problem(const run_context *c, const rs_body_state *s, double 
     p->mass = c->sc->vehicle.mass;
     p->gravity = c->gravity;
     p->step = h;
-    memcpy(p->position, s->position, sizeof p->position);
-    memcpy(p->orientation, s->orientation, sizeof p->orientation);
-    memcpy(p->velocity, s->velocity, sizeof p->velocity);
-    memcpy(p->angular_velocity, s->angular_velocity, sizeof p->angular_velocity);
+    p->state = *s;
     /* As add_contact_joint: the spring-damper's ERP and CFM over the contact step. */
     double hc = c->set->contact_step, kp = c->set->contact_stiffness, kd = c->set->contact_damping;
     p->normal_erp = hc * kp / (hc * kp + kd);
@@ -378,11 +375,7 @@ static void solve_in_one(run_context *c, const rs_body_state *s, double h,
                3 * sizeof(double));
         c->cone_step[points[i].part] = c->run->outcome.steps;
     }
-    after->time = s->time + h;
-    memcpy(after->position, solution.position, sizeof after->position);
-    memcpy(after->orientation, solution.orientation, sizeof after->orientation);
-    memcpy(after->velocity, solution.velocity, sizeof after->velocity);
-    memcpy(after->angular_velocity, solution.angular_velocity, sizeof after->angular_velocity);
+    *after = solution.state;
 }
 
 /* One step of sustained contact from s; returns the work its contact forces did. */

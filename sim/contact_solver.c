@@ -79,9 +79,9 @@ static void free_motion(const rs_contact_problem *p, const rs_free_body_frame *f
 {
     double h_inverse = dRecip(p->step), turn[3];
     for (int k = 0; k < 3; k++)
-        free->linear[k] = external_force[k] * inverse_mass + p->velocity[k] * h_inverse;
+        free->linear[k] = external_force[k] * inverse_mass + p->state.velocity[k] * h_inverse;
     padded_times(frame->inverse_inertia, frame->gyroscopic_torque, turn);
-    for (int k = 0; k < 3; k++) free->angular[k] = turn[k] + p->angular_velocity[k] * h_inverse;
+    for (int k = 0; k < 3; k++) free->angular[k] = turn[k] + p->state.angular_velocity[k] * h_inverse;
 }
 
 /* A point's rows: J, M^-1 J^T, the block of W, the right-hand side (contact.cpp's getInfo2 and
@@ -91,7 +91,7 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
                        const body_motion *free, point_rows *r)
 {
     double h_inverse = dRecip(p->step), arm[3];
-    rs_sub(cp->position, p->position, arm);
+    rs_sub(cp->position, p->state.position, arm);
     memcpy(r->direction[NORMAL], cp->normal, 3 * sizeof(double));
     tangent_frame(cp, r->direction[TANGENT1], r->direction[TANGENT2]);
     bool rolling = rs_norm(cp->rolling) > 0.0;
@@ -243,7 +243,7 @@ static void solve_forces(const rs_contact_problem *p, point_rows *rows, double i
     double reach = 0.0;   /* the farthest point from the CG */
     for (int i = 0; i < p->point_count; i++) {
         double arm[3];
-        rs_sub(p->points[i].position, p->position, arm);
+        rs_sub(p->points[i].position, p->state.position, arm);
         reach = fmax(reach, rs_norm(arm));
     }
     s->converged = false;
@@ -260,15 +260,7 @@ static void solve_forces(const rs_contact_problem *p, point_rows *rows, double i
 /* The step without contacts: the free body of sim/flight.c, bit for bit. */
 static void free_flight(const rs_contact_problem *p, rs_contact_solution *s)
 {
-    double h = p->step;
-    rs_free_body_turn(p->body, p->orientation, p->angular_velocity, h, s->orientation,
-                      s->angular_velocity);
-    for (int i = 0; i < 3; i++) {
-        s->position[i] = p->position[i] + p->velocity[i] * h;
-        s->velocity[i] = p->velocity[i];
-    }
-    s->position[2] -= 0.5 * p->gravity * h * h;
-    s->velocity[2] -= p->gravity * h;
+    rs_free_body_fall(p->body, &p->state, p->gravity, p->step, &s->state);
     s->sweeps = 0;
     s->change = 0.0;
     s->converged = true;
@@ -280,16 +272,20 @@ static void advance_body(const rs_contact_problem *p, const rs_free_body_frame *
                          const double force[3], const double torque[3], rs_contact_solution *s)
 {
     double h = p->step, h_over_mass = h * inverse_mass;
-    dVector3 w = {p->angular_velocity[0], p->angular_velocity[1], p->angular_velocity[2], 0.0};
+    const rs_body_state *from = &p->state;
+    rs_body_state *to = &s->state;
+    dVector3 w = {from->angular_velocity[0], from->angular_velocity[1], from->angular_velocity[2],
+                  0.0};
     dVector3 turn;
     for (int k = 0; k < 3; k++) {
-        s->velocity[k] = p->velocity[k] + (force[k] + external_force[k]) * h_over_mass;
+        to->velocity[k] = from->velocity[k] + (force[k] + external_force[k]) * h_over_mass;
         turn[k] = (torque[k] + frame->gyroscopic_torque[k]) * h;
     }
     dMultiplyAdd0_331(w, frame->inverse_inertia, turn);
-    memcpy(s->angular_velocity, w, 3 * sizeof(double));
-    for (int k = 0; k < 3; k++) s->position[k] = p->position[k] + h * s->velocity[k];
-    rs_free_body_rotate(frame->orientation, s->angular_velocity, h, s->orientation);
+    memcpy(to->angular_velocity, w, 3 * sizeof(double));
+    for (int k = 0; k < 3; k++) to->position[k] = from->position[k] + h * to->velocity[k];
+    rs_free_body_rotate(frame->orientation, to->angular_velocity, h, to->orientation);
+    to->time = from->time + h;
 }
 
 int rs_contact_solve(const rs_contact_problem *p, rs_contact_solution *s)
@@ -302,7 +298,8 @@ int rs_contact_solve(const rs_contact_problem *p, rs_contact_solution *s)
         return 0;
     }
     rs_free_body_frame frame;
-    rs_free_body_frame_of(p->body, p->orientation, p->angular_velocity, p->step, &frame);
+    rs_free_body_frame_of(p->body, p->state.orientation, p->state.angular_velocity, p->step,
+                          &frame);
     double inverse_mass = dRecip(p->mass);
     double external_force[3] = {0.0, 0.0, 0.0 + p->mass * -p->gravity};   /* ODE's facc */
     body_motion free;

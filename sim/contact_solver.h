@@ -36,6 +36,7 @@
 #include <stdbool.h>
 
 #include "sim/free_body.h"
+#include "sim/rollover.h"
 
 #define RS_CONTACT_SOLVER_MAX_POINTS 64
 
@@ -59,8 +60,7 @@ typedef struct rs_contact_problem {
     double mass;               /* kg */
     double gravity;            /* m/s^2, along -z */
     double step;               /* h, s */
-    /* The body's state at the start of the step (world; the orientation w, x, y, z). */
-    double position[3], orientation[4], velocity[3], angular_velocity[3];
+    rs_body_state state;       /* at the start of the step (sim/rollover.h: world frame) */
     /* ODE's soft contact: a normal row's ERP and CFM (h kp / (h kp + kd), 1 / (h kp + kd)), a
      * friction row's CFM, and dWorldSetContactMaxCorrectingVel. */
     double normal_erp, normal_cfm, friction_cfm;
@@ -79,8 +79,7 @@ typedef struct rs_contact_problem {
 rs_contact_problem rs_default_contact_problem(void);
 
 typedef struct rs_contact_solution {
-    /* The body's state after the step. */
-    double position[3], orientation[4], velocity[3], angular_velocity[3];
+    rs_body_state state;       /* after the step: its time the start's + h */
     /* Each point's force on the body (N) and its torque about the CG (N m), world: what ODE's
      * joint feedback gives as f1 and t1. */
     double force[RS_CONTACT_SOLVER_MAX_POINTS][3];

@@ -14,15 +14,7 @@
 void seq_flight_step(run_context *c, const rs_body_state *s, double h, rs_body_state *out,
                      double work[MAX_PULSES])
 {
-    out->time = s->time + h;
-    rs_free_body_turn(&c->free_body, s->orientation, s->angular_velocity, h, out->orientation,
-                      out->angular_velocity);
-    for (int i = 0; i < 3; i++) {
-        out->position[i] = s->position[i] + s->velocity[i] * h;
-        out->velocity[i] = s->velocity[i];
-    }
-    out->position[2] -= 0.5 * c->gravity * h * h;
-    out->velocity[2] -= c->gravity * h;
+    rs_free_body_fall(&c->free_body, s, c->gravity, h, out);
     seq_apply_pulses(c, s->time, h, out, work);
 }
 

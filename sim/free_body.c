@@ -9,6 +9,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "sim/rollover.h"
+
 void rs_free_body_init(rs_free_body *body, const dMass *mass)
 {
     memcpy(body->inertia, mass->I, sizeof body->inertia);
@@ -109,4 +111,20 @@ void rs_free_body_turn(const rs_free_body *body, const double orientation[4],
     dMultiplyAdd0_331(w, frame.inverse_inertia, impulse);
     rs_free_body_rotate(frame.orientation, w, h, orientation_out);
     memcpy(angular_velocity_out, w, 3 * sizeof(double));
+}
+
+void rs_free_body_fall(const rs_free_body *body, const rs_body_state *s, double gravity, double h,
+                       rs_body_state *out)
+{
+    rs_body_state next;
+    next.time = s->time + h;
+    rs_free_body_turn(body, s->orientation, s->angular_velocity, h, next.orientation,
+                      next.angular_velocity);
+    for (int i = 0; i < 3; i++) {
+        next.position[i] = s->position[i] + s->velocity[i] * h;
+        next.velocity[i] = s->velocity[i];
+    }
+    next.position[2] -= 0.5 * gravity * h * h;
+    next.velocity[2] -= gravity * h;
+    *out = next;
 }

@@ -13,6 +13,8 @@
 
 #include <ode/ode.h>
 
+struct rs_body_state;   /* sim/rollover.h */
+
 /* The body's inertia as ODE holds it: body frame, ODE's padded 3x4 layout. */
 typedef struct rs_free_body {
     dMatrix3 inertia;           /* dMass.I, kg m^2 */
@@ -48,5 +50,12 @@ void rs_free_body_rotate(const double orientation[4], const double angular_veloc
 void rs_free_body_turn(const rs_free_body *body, const double orientation[4],
                        const double angular_velocity[3], double h, double orientation_out[4],
                        double angular_velocity_out[3]);
+
+/* One step of h seconds of the free body falling with gravity g along -z: turned as by
+ * rs_free_body_turn, its CG on the exact parabola x + v h - g h^2 / 2 z (v - g h z). The flight
+ * step (sim/flight.c) and a contact step with no points (sim/contact_solver.c) are this. out may
+ * be s. */
+void rs_free_body_fall(const rs_free_body *body, const struct rs_body_state *s, double gravity,
+                       double h, struct rs_body_state *out);
 
 #endif

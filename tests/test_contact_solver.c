@@ -39,6 +39,16 @@ static void box_mass(dMass *m)
     dMassSetParameters(m, MASS, 0, 0, 0, I[0][0], I[1][1], I[2][2], I[0][1], I[0][2], I[1][2]);
 }
 
+/* The box as the run's body is made (sim/rollover.c create_world). */
+static rs_free_body box_body(void)
+{
+    dMass mass;
+    box_mass(&mass);
+    rs_free_body body;
+    rs_free_body_init(&body, &mass);
+    return body;
+}
+
 /* A problem for the box and the points it holds. */
 typedef struct box_case {
     rs_contact_problem p;
@@ -55,10 +65,10 @@ static void box_problem(box_case *b, const rs_free_body *body, const double x[3]
     p->mass = MASS;
     p->gravity = GRAVITY;
     p->step = STEP;
-    memcpy(p->position, x, sizeof p->position);
-    memcpy(p->orientation, q, sizeof p->orientation);
-    memcpy(p->velocity, v, sizeof p->velocity);
-    memcpy(p->angular_velocity, w, sizeof p->angular_velocity);
+    memcpy(p->state.position, x, sizeof p->state.position);
+    memcpy(p->state.orientation, q, sizeof p->state.orientation);
+    memcpy(p->state.velocity, v, sizeof p->state.velocity);
+    memcpy(p->state.angular_velocity, w, sizeof p->state.angular_velocity);
     p->normal_erp = STEP * STIFFNESS / (STEP * STIFFNESS + DAMPING);
     p->normal_cfm = 1.0 / (STEP * STIFFNESS + DAMPING);
     p->max_correcting_speed = CORRECTION_SPEED;
@@ -70,11 +80,11 @@ static void add_ground_point(box_case *b, const double corner[3], double mu)
 {
     rs_contact_problem *p = &b->p;
     double R[9], arm[3];
-    rs_quat_to_matrix(p->orientation, R);
+    rs_quat_to_matrix(p->state.orientation, R);
     rs_rotate(R, corner, arm);
     rs_contact_solver_point *cp = &b->points[p->point_count++];
     memset(cp, 0, sizeof *cp);
-    rs_scale_add(p->position, 1.0, arm, cp->position);
+    rs_scale_add(p->state.position, 1.0, arm, cp->position);
     cp->normal[2] = 1.0;
     cp->depth = -cp->position[2];
     cp->friction = mu;
@@ -107,12 +117,14 @@ static void ode_step(const rs_contact_problem *p, bool one_row_when_sliding, rs_
     dBodySetFiniteRotationAxis(body, 0, 0, 0);
     dBodySetAutoDisableFlag(body, 0);
     dBodySetDamping(body, 0, 0);
-    dQuaternion q = {p->orientation[0], p->orientation[1], p->orientation[2], p->orientation[3]};
-    dBodySetPosition(body, p->position[0], p->position[1], p->position[2]);
+    const rs_body_state *from = &p->state;
+    dQuaternion q = {from->orientation[0], from->orientation[1], from->orientation[2],
+                     from->orientation[3]};
+    dBodySetPosition(body, from->position[0], from->position[1], from->position[2]);
     dBodySetQuaternion(body, q);
-    dBodySetLinearVel(body, p->velocity[0], p->velocity[1], p->velocity[2]);
-    dBodySetAngularVel(body, p->angular_velocity[0], p->angular_velocity[1],
-                       p->angular_velocity[2]);
+    dBodySetLinearVel(body, from->velocity[0], from->velocity[1], from->velocity[2]);
+    dBodySetAngularVel(body, from->angular_velocity[0], from->angular_velocity[1],
+                       from->angular_velocity[2]);
     dJointGroupID joints = dJointGroupCreate(0);
     dJointFeedback feedback[RS_CONTACT_SOLVER_MAX_POINTS];
     for (int i = 0; i < p->point_count; i++) {
@@ -124,9 +136,9 @@ static void ode_step(const rs_contact_problem *p, bool one_row_when_sliding, rs_
         contact.surface.soft_erp = p->normal_erp;
         contact.surface.soft_cfm = p->normal_cfm;
         double arm[3], spin[3], slip[3];
-        rs_sub(cp->position, p->position, arm);
-        rs_cross(p->angular_velocity, arm, spin);
-        rs_scale_add(p->velocity, 1.0, spin, slip);
+        rs_sub(cp->position, from->position, arm);
+        rs_cross(from->angular_velocity, arm, spin);
+        rs_scale_add(from->velocity, 1.0, spin, slip);
         rs_scale_add(slip, -rs_dot(slip, cp->normal), cp->normal, slip);
         if (one_row_when_sliding && rs_norm(slip) > 0.1 && rs_normalize(slip) == 0) {
             contact.surface.mode |= dContactMu2 | dContactFDir1;
@@ -142,10 +154,12 @@ static void ode_step(const rs_contact_problem *p, bool one_row_when_sliding, rs_
         dJointSetFeedback(joint, &feedback[i]);
     }
     assert_int_equal(dWorldStep(world, p->step), 1);
-    memcpy(s->position, dBodyGetPosition(body), sizeof s->position);
-    memcpy(s->orientation, dBodyGetQuaternion(body), sizeof s->orientation);
-    memcpy(s->velocity, dBodyGetLinearVel(body), sizeof s->velocity);
-    memcpy(s->angular_velocity, dBodyGetAngularVel(body), sizeof s->angular_velocity);
+    rs_body_state *to = &s->state;
+    to->time = from->time + p->step;
+    memcpy(to->position, dBodyGetPosition(body), sizeof to->position);
+    memcpy(to->orientation, dBodyGetQuaternion(body), sizeof to->orientation);
+    memcpy(to->velocity, dBodyGetLinearVel(body), sizeof to->velocity);
+    memcpy(to->angular_velocity, dBodyGetAngularVel(body), sizeof to->angular_velocity);
     for (int i = 0; i < p->point_count; i++) {
         memcpy(s->force[i], feedback[i].f1, sizeof s->force[i]);
         memcpy(s->torque[i], feedback[i].t1, sizeof s->torque[i]);
@@ -163,12 +177,8 @@ static void solve_ok(const rs_contact_problem *p, rs_contact_solution *s)
 /* The problem's state moved to the solution's, the points to follow (rebuilt by the caller). */
 static void advance(box_case *b, const rs_contact_solution *s)
 {
-    rs_contact_problem *p = &b->p;
-    memcpy(p->position, s->position, sizeof p->position);
-    memcpy(p->orientation, s->orientation, sizeof p->orientation);
-    memcpy(p->velocity, s->velocity, sizeof p->velocity);
-    memcpy(p->angular_velocity, s->angular_velocity, sizeof p->angular_velocity);
-    p->point_count = 0;
+    b->p.state = s->state;
+    b->p.point_count = 0;
 }
 
 /* |F_t| / (mu N) of point i of a solution, N its normal force. */
@@ -189,9 +199,9 @@ static void slip_after(const rs_contact_problem *p, const rs_contact_solution *s
 {
     const rs_contact_solver_point *cp = &p->points[i];
     double arm[3], spin[3];
-    rs_sub(cp->position, p->position, arm);
-    rs_cross(s->angular_velocity, arm, spin);
-    rs_scale_add(s->velocity, 1.0, spin, slip);
+    rs_sub(cp->position, p->state.position, arm);
+    rs_cross(s->state.angular_velocity, arm, spin);
+    rs_scale_add(s->state.velocity, 1.0, spin, slip);
     rs_scale_add(slip, -rs_dot(slip, cp->normal), cp->normal, slip);
 }
 
@@ -225,10 +235,7 @@ static void test_friction_rows_keep_odes_world_cfm(void **state)
 static void test_no_points_is_the_free_body_step(void **state)
 {
     (void)state;
-    dMass mass;
-    box_mass(&mass);
-    rs_free_body body;
-    rs_free_body_init(&body, &mass);
+    rs_free_body body = box_body();
     for (int i = 0; i < 200; i++) {
         double a = 0.37 * i, h = 1e-3 * (1 + i % 20);
         double q[4] = {cos(a), sin(a) * 0.6, sin(a) * 0.48, sin(a) * 0.64};
@@ -241,17 +248,20 @@ static void test_no_points_is_the_free_body_step(void **state)
         solve_ok(&b.p, &s);
         double q_free[4], w_free[3], x_free[3], v_free[3];
         rs_free_body_turn(&body, q, w, h, q_free, w_free);
-        for (int k = 0; k < 3; k++) {   /* sim/flight.c's seq_flight_step */
+        for (int k = 0; k < 3; k++) {   /* sim/flight.c's step, as it was written there */
             x_free[k] = x[k] + v[k] * h;
             v_free[k] = v[k];
         }
         x_free[2] -= 0.5 * GRAVITY * h * h;
         v_free[2] -= GRAVITY * h;
-        assert_memory_equal(s.orientation, q_free, sizeof q_free);
-        assert_memory_equal(s.angular_velocity, w_free, sizeof w_free);
-        assert_memory_equal(s.position, x_free, sizeof x_free);
-        assert_memory_equal(s.velocity, v_free, sizeof v_free);
-        assert_true(s.orientation[1] != q[1]);   /* it did turn */
+        assert_memory_equal(s.state.orientation, q_free, sizeof q_free);
+        assert_memory_equal(s.state.angular_velocity, w_free, sizeof w_free);
+        assert_memory_equal(s.state.position, x_free, sizeof x_free);
+        assert_memory_equal(s.state.velocity, v_free, sizeof v_free);
+        rs_body_state fallen;   /* and sim/flight.c's step now */
+        rs_free_body_fall(&body, &b.p.state, GRAVITY, h, &fallen);
+        assert_memory_equal(&s.state, &fallen, sizeof fallen);
+        assert_true(s.state.orientation[1] != q[1]);   /* it did turn */
     }
 }
 
@@ -261,10 +271,7 @@ static void test_no_points_is_the_free_body_step(void **state)
 static void test_frictionless_step_is_odes(void **state)
 {
     (void)state;
-    dMass mass;
-    box_mass(&mass);
-    rs_free_body body;
-    rs_free_body_init(&body, &mass);
+    rs_free_body body = box_body();
     double x[3] = {0.0, 0.0, 0.45}, q[4] = {0.995, 0.06, -0.08, 0.01};
     double v[3] = {2.0, -1.0, -0.8}, w[3] = {0.5, -0.9, 0.3};
     double length = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -279,11 +286,11 @@ static void test_frictionless_step_is_odes(void **state)
     solve_ok(p, &ours);
     ode_step(p, false, &ode);
     for (int k = 0; k < 3; k++) {
-        assert_close(ours.velocity[k], ode.velocity[k], 1e-9);
-        assert_close(ours.angular_velocity[k], ode.angular_velocity[k], 1e-9);
-        assert_close(ours.position[k], ode.position[k], 1e-11);
+        assert_close(ours.state.velocity[k], ode.state.velocity[k], 1e-9);
+        assert_close(ours.state.angular_velocity[k], ode.state.angular_velocity[k], 1e-9);
+        assert_close(ours.state.position[k], ode.state.position[k], 1e-11);
     }
-    for (int k = 0; k < 4; k++) assert_close(ours.orientation[k], ode.orientation[k], 1e-11);
+    for (int k = 0; k < 4; k++) assert_close(ours.state.orientation[k], ode.state.orientation[k], 1e-11);
     int pushing = 0;
     for (int i = 0; i < p->point_count; i++) {
         pushing += ode.force[i][2] > 1.0;
@@ -301,10 +308,7 @@ static void test_frictionless_step_is_odes(void **state)
 static void test_box_settles_to_the_spring_depth(void **state)
 {
     (void)state;
-    dMass mass;
-    box_mass(&mass);
-    rs_free_body body;
-    rs_free_body_init(&body, &mass);
+    rs_free_body body = box_body();
     const double x0[3] = {0.0, 0.0, HALF_HEIGHT}, q0[4] = {1.0, 0.0, 0.0, 0.0}, zero[3] = {0};
     box_case ours, ode;
     box_problem(&ours, &body, x0, q0, zero, zero);
@@ -341,10 +345,7 @@ static void test_box_settles_to_the_spring_depth(void **state)
  * friction, whatever its load: far from mu N on some. */
 static void slide(bool with_ode, double *distance, double *least_ratio, double *most_ratio)
 {
-    dMass mass;
-    box_mass(&mass);
-    rs_free_body body;
-    rs_free_body_init(&body, &mass);
+    rs_free_body body = box_body();
     const double settled = MASS * GRAVITY / (4.0 * STIFFNESS);
     const double x0[3] = {0.0, 0.0, HALF_HEIGHT - settled}, q0[4] = {1.0, 0.0, 0.0, 0.0};
     const double v0[3] = {0.0, 3.0, 0.0}, zero[3] = {0};
@@ -354,11 +355,11 @@ static void slide(bool with_ode, double *distance, double *least_ratio, double *
     rs_contact_solution s;
     *least_ratio = INFINITY;
     *most_ratio = 0.0;
-    for (int step = 0; step < 200 && p->velocity[1] > 0.0; step++) {
+    for (int step = 0; step < 200 && p->state.velocity[1] > 0.0; step++) {
         add_corners(&b, 1.6, 0.8, 0.7);
         if (with_ode) ode_step(p, true, &s);
         else solve_ok(p, &s);
-        for (int i = 0; i < 4 && s.velocity[1] > 0.2; i++) {
+        for (int i = 0; i < 4 && s.state.velocity[1] > 0.2; i++) {
             double normal, ratio = cone_ratio(p, &s, i, &normal);
             if (!(normal > 0.01 * MASS * GRAVITY)) continue;   /* lifted: no friction */
             *least_ratio = fmin(*least_ratio, ratio);
@@ -368,7 +369,7 @@ static void slide(bool with_ode, double *distance, double *least_ratio, double *
         }
         advance(&b, &s);
     }
-    *distance = p->position[1];
+    *distance = p->state.position[1];
 }
 
 static void test_sliding_friction_is_coulombs_at_every_point(void **state)
@@ -397,10 +398,7 @@ static void test_sliding_friction_is_coulombs_at_every_point(void **state)
 static void test_friction_opposes_each_points_own_slip(void **state)
 {
     (void)state;
-    dMass mass;
-    box_mass(&mass);
-    rs_free_body body;
-    rs_free_body_init(&body, &mass);
+    rs_free_body body = box_body();
     const double x[3] = {0.0, 0.0, HALF_HEIGHT - MASS * GRAVITY / (4.0 * STIFFNESS)};
     const double q[4] = {1.0, 0.0, 0.0, 0.0}, v[3] = {1.0, 2.0, 0.0}, w[3] = {0.0, 0.0, 1.5};
     box_case b;
@@ -439,10 +437,7 @@ static void test_friction_opposes_each_points_own_slip(void **state)
 static void test_a_holding_point_is_odes(void **state)
 {
     (void)state;
-    dMass mass;
-    box_mass(&mass);
-    rs_free_body body;
-    rs_free_body_init(&body, &mass);
+    rs_free_body body = box_body();
     const double x[3] = {0.0, 0.0, 0.498}, q[4] = {1.0, 0.0, 0.0, 0.0};
     const double v[3] = {0.003, -0.002, -0.01}, w[3] = {0.0, 0.0, 0.0};
     box_case b;
@@ -459,8 +454,8 @@ static void test_a_holding_point_is_odes(void **state)
     for (int k = 0; k < 3; k++) {
         assert_close(ours.force[0][k], ode.force[0][k], 1e-6 * normal);
         assert_close(ours.torque[0][k], ode.torque[0][k], 1e-6 * normal);
-        assert_close(ours.velocity[k], ode.velocity[k], 1e-9);
-        assert_close(ours.angular_velocity[k], ode.angular_velocity[k], 1e-9);
+        assert_close(ours.state.velocity[k], ode.state.velocity[k], 1e-9);
+        assert_close(ours.state.angular_velocity[k], ode.state.angular_velocity[k], 1e-9);
     }
 }
 
@@ -469,10 +464,7 @@ static void test_a_holding_point_is_odes(void **state)
 static void test_a_rolling_point_has_an_elliptic_cone(void **state)
 {
     (void)state;
-    dMass mass;
-    box_mass(&mass);
-    rs_free_body body;
-    rs_free_body_init(&body, &mass);
+    rs_free_body body = box_body();
     const double x[3] = {0.0, 0.0, 0.495}, q[4] = {1.0, 0.0, 0.0, 0.0};
     const double v[3] = {4.0, 3.0, 0.0}, w[3] = {0.0, 0.0, 0.0};
     box_case b;
