@@ -19,8 +19,9 @@
  * the slip) by mu times the normal force its contact had when the row entered its pivoting; here
  * each point's tangential force F_t lies in its cone, |F_t| <= mu N, and a point that slips
  * (a tangential velocity w_t after the step) has F_t = -mu N w_t / |w_t|: the isotropic cone.
- * A free-rolling wheel's cone is an ellipse: rolling_friction along t1, friction along t2, the
- * force the point of it whose outward normal the slip is (maximal dissipation).
+ * A free-rolling wheel's cone is an ellipse, rolling_friction N along t1 and friction N along t2,
+ * and a slipping point's force the point of that ellipse whose outward normal points against
+ * the slip (maximal dissipation).
  *
  * The solver is projected Gauss-Seidel over the points' 3x3 blocks of A, in the points' order:
  * each block its normal row (projected onto N >= 0) and then its tangential pair for that N: the
@@ -91,7 +92,7 @@ typedef struct rs_contact_solution {
 
 /* One step. 0; -1 when the problem is not one (no body, mass or step <= 0, too many points):
  * a programming error, the solution then untouched. With no points the step is a free body's
- * with gravity, bit for bit as sim/flight.c makes it (rs_free_body_turn, the exact parabola). */
+ * with gravity, bit for bit as sim/flight.c makes it (rs_free_body_fall). */
 int rs_contact_solve(const rs_contact_problem *problem, rs_contact_solution *solution);
 
 #endif
