@@ -274,6 +274,10 @@ static void test_energy_bookkeeping(void **state)
     check_energy(NULL, 0);
     check_energy((const char *const[]){"launch.speed=25mph"}, 1);
     check_energy((const char *const[]){"launch.speed=33mph"}, 1);
+    /* settings.contact_solver: rollsim (sim/contact_solver.c): the same steps, its forces where
+     * ODE's feedback was (the default drifts 535 J of 34.9 kJ, the 33 mph run 402 of 14.7 kJ). */
+    check_energy((const char *const[]){"settings.contact_solver=rollsim"}, 1);
+    check_energy((const char *const[]){"settings.contact_solver=rollsim", "launch.speed=33mph"}, 2);
 }
 
 static void run_default(const char *const *sets, int n, rs_run *run)
@@ -288,17 +292,25 @@ static void run_default(const char *const *sets, int n, rs_run *run)
 static void test_convergence(void **state)
 {
     (void)state;
-    static const char *const halved[] = {"settings.flight_step=0.5ms", "settings.contact_step=0.5ms",
-                                         "settings.touchdown_tolerance=0.005ms"};
-    rs_run a = {0}, b = {0};
-    run_default(NULL, 0, &a);
-    run_default(halved, 3, &b);
-    assert_int_equal(a.outcome.quarter_turns, b.outcome.quarter_turns);
-    assert_int_equal(a.outcome.rest_orientation, b.outcome.rest_orientation);
-    assert_close(b.outcome.roll_distance, a.outcome.roll_distance, 0.01 * a.outcome.roll_distance);
-    assert_close(b.outcome.travel_distance, a.outcome.travel_distance, 0.01 * a.outcome.travel_distance);
-    rs_run_free(&a);
-    rs_run_free(&b);
+    /* With each contact solver: ODE's, and rollsim's (21.51 m at the default steps, 21.58 m at
+     * these). */
+    static const char *const solver[2] = {"settings.contact_solver=ode",
+                                          "settings.contact_solver=rollsim"};
+    for (int k = 0; k < 2; k++) {
+        const char *const halved[] = {"settings.flight_step=0.5ms", "settings.contact_step=0.5ms",
+                                      "settings.touchdown_tolerance=0.005ms", solver[k]};
+        rs_run a = {0}, b = {0};
+        run_default(&solver[k], 1, &a);
+        run_default(halved, 4, &b);
+        assert_int_equal(a.outcome.quarter_turns, b.outcome.quarter_turns);
+        assert_int_equal(a.outcome.rest_orientation, b.outcome.rest_orientation);
+        assert_close(b.outcome.roll_distance, a.outcome.roll_distance,
+                     0.01 * a.outcome.roll_distance);
+        assert_close(b.outcome.travel_distance, a.outcome.travel_distance,
+                     0.01 * a.outcome.travel_distance);
+        rs_run_free(&a);
+        rs_run_free(&b);
+    }
 }
 
 /* The state hash of the default scenario, stored when the model last changed on purpose: a
