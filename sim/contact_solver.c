@@ -81,7 +81,8 @@ static void free_motion(const rs_contact_problem *p, const rs_free_body_frame *f
     for (int k = 0; k < 3; k++)
         free->linear[k] = external_force[k] * inverse_mass + p->state.velocity[k] * h_inverse;
     padded_times(frame->inverse_inertia, frame->gyroscopic_torque, turn);
-    for (int k = 0; k < 3; k++) free->angular[k] = turn[k] + p->state.angular_velocity[k] * h_inverse;
+    for (int k = 0; k < 3; k++)
+        free->angular[k] = turn[k] + p->state.angular_velocity[k] * h_inverse;
 }
 
 /* A point's rows: J, M^-1 J^T, the block of W, the right-hand side (contact.cpp's getInfo2 and
@@ -125,8 +126,8 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
     r->stick[1][1] = g00 * det_inverse;
     for (int a = 0; a < 2; a++)
         for (int b = 0; b < 2; b++) r->scaled[a][b] = r->mu[a] * r->block[1 + a][1 + b] * r->mu[b];
-    double a = r->scaled[0][0], b = r->scaled[0][1], d = r->scaled[1][1];
-    r->slide_step = 1.0 / (0.5 * (a + d) + sqrt(0.25 * (a - d) * (a - d) + b * b));
+    double s00 = r->scaled[0][0], s01 = r->scaled[0][1], s11 = r->scaled[1][1];
+    r->slide_step = 1.0 / (0.5 * (s00 + s11) + sqrt(0.25 * (s00 - s11) * (s00 - s11) + s01 * s01));
 }
 
 /* The velocity change, per second, that a change of a point's force makes: u += M^-1 J^T d. */

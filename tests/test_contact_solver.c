@@ -290,7 +290,8 @@ static void test_frictionless_step_is_odes(void **state)
         assert_close(ours.state.angular_velocity[k], ode.state.angular_velocity[k], 1e-9);
         assert_close(ours.state.position[k], ode.state.position[k], 1e-11);
     }
-    for (int k = 0; k < 4; k++) assert_close(ours.state.orientation[k], ode.state.orientation[k], 1e-11);
+    for (int k = 0; k < 4; k++)
+        assert_close(ours.state.orientation[k], ode.state.orientation[k], 1e-11);
     int pushing = 0;
     for (int i = 0; i < p->point_count; i++) {
         pushing += ode.force[i][2] > 1.0;
