@@ -433,7 +433,7 @@ static void test_friction_opposes_each_points_own_slip(void **state)
     assert_true(worst < 1e-4);
 }
 
-/* One point holding (slipping at 3.6 cm/s, stopped within its cone): the stick solution, which
+/* One point holding (slipping at 3.6 mm/s, stopped within its cone): the stick solution, which
  * is unique for one point, as ODE's LCP finds it with its two friction rows. */
 static void test_a_holding_point_is_odes(void **state)
 {
