@@ -305,6 +305,26 @@ static void solve_within_the_cones(run_context *c, const rs_body_state *s, doubl
     }
 }
 
+/* settings.overlap_correction: position: the body moved so that its points come up by half their
+ * overlap beyond the allowance (sim/overlap.c), and the contact spring given at most the
+ * allowance, so that no overlap turns into a speed. */
+static void lift_out_of_overlap(run_context *c, rs_body_state *s, contact_point *points, int count)
+{
+    if (c->set->overlap_correction != RS_OVERLAP_POSITION) return;
+    double point[MAX_CONTACTS][3], normal[MAX_CONTACTS][3], depth[MAX_CONTACTS];
+    for (int i = 0; i < count; i++) {
+        memcpy(point[i], points[i].position, sizeof point[i]);
+        memcpy(normal[i], points[i].normal, sizeof normal[i]);
+        depth[i] = points[i].depth;
+    }
+    c->run->outcome.energy_overlap_correction +=
+        seq_lift_out_of_overlap(c, s, count, point, (const double (*)[3])normal, depth);
+    for (int i = 0; i < count; i++) {
+        memcpy(points[i].position, point[i], sizeof point[i]);
+        points[i].depth = fmin(depth[i], c->set->overlap_allowance);
+    }
+}
+
 /* One step of sustained contact from s; returns the work its contact forces did. */
 static double contact_step(run_context *c, rs_body_state *s, double h, double work[MAX_PULSES])
 {
@@ -329,6 +349,7 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
             for (int j = 0; j < CONE_POINTS; j++) c->cone_scale[i][j] = 1.0;
         count += n;
     }
+    lift_out_of_overlap(c, s, points, count);
     /* Parts joining an impact in progress (not absorbed into its region) get the ground's normal
      * reaction, so they do not sink. With settings.joining: contact they get their Coulomb
      * friction too, as any ground contact does (a normal reaction without friction lifts the
@@ -380,6 +401,7 @@ bool seq_advance_in_contact(run_context *c, rs_body_state *s, double *rest_timer
     seq_mark_trip(c, s, false);
     if (seq_bottom_out(c, s)) seq_accept_pulses(c, work, s);
     double energy = seq_mechanical_energy(c, s);   /* after an arrest, booked to its impact */
+    double lifted = o->energy_overlap_correction;
     impacts_in_contact(c, s);
     if (c->run->impact_count > impact_count) seq_mark_trip(c, &previous, true);
     /* The trajectory's impact instant is the state just before it, as in flight. */
@@ -394,7 +416,9 @@ bool seq_advance_in_contact(run_context *c, rs_body_state *s, double *rest_timer
     /* The contact forces' own work is what sustained contact took; what the step changed
      * beyond it, and beyond the impacts' share, is the integration's error. */
     o->energy_contact -= forces;
-    o->energy_contact_drift += seq_mechanical_energy(c, s) - energy + at_once - pulses - forces;
+    lifted = o->energy_overlap_correction - lifted;   /* the step's lift, booked apart */
+    o->energy_contact_drift +=
+        seq_mechanical_energy(c, s) - energy + at_once - pulses - forces - lifted;
     o->steps++;
     seq_note_overlap(c, s);
     seq_track_roll(c, s);

@@ -184,8 +184,12 @@ static int create_world(run_context *c)
                                          c->threading);
     dWorldSetGravity(c->world, 0, 0, 0);
     dWorldSetContactSurfaceLayer(c->world, 0.0);
-    /* Deep overlaps (a part that sank during its impact) come out slowly, not as a launch. */
-    dWorldSetContactMaxCorrectingVel(c->world, c->set->contact_correction_speed);
+    /* Deep overlaps (a part that sank during its impact) come out slowly, not as a launch. With
+     * overlap_correction: position they come out by moving the body, and the contact spring is
+     * given no more than the allowance: its push is its own, uncapped. */
+    dWorldSetContactMaxCorrectingVel(c->world, c->set->overlap_correction == RS_OVERLAP_POSITION
+                                                   ? dInfinity
+                                                   : c->set->contact_correction_speed);
     c->body = dBodyCreate(c->world);
     dMass mass;
     dMassSetParameters(&mass, v->mass, 0, 0, 0, v->inertia[0][0], v->inertia[1][1],

@@ -137,6 +137,16 @@ void seq_flight_step(run_context *c, const rs_body_state *s, double h, rs_body_s
                      double work[MAX_PULSES]);
 void seq_advance_in_flight(run_context *c, rs_body_state *s);
 
+/* ---- sim/overlap.c ----------------------------------------------------------------------- */
+
+/* With settings.overlap_correction: position, moves s (position and orientation only) so that
+ * each of the count contact points comes up by half its overlap beyond settings.overlap_allowance
+ * (depth[i] along normal[i]); the points and their depths move with the body. Returns the
+ * mechanical energy that changed (the potential energy of the lift). 0 and nothing moved with
+ * `speed`, or when no point is deeper than the allowance. */
+double seq_lift_out_of_overlap(run_context *c, rs_body_state *s, int count, double (*point)[3],
+                               const double (*normal)[3], double *depth);
+
 /* ---- sim/touchdown.c --------------------------------------------------------------------- */
 
 bool seq_part_active(const run_context *c, int part, double clearance);

@@ -41,6 +41,8 @@ rs_sim_settings rs_default_sim_settings(void)
     s.contact_stiffness = 1.0e6;
     s.contact_damping = 4.5e4;
     s.contact_correction_speed = 0.1;
+    s.overlap_correction = RS_OVERLAP_SPEED;
+    s.overlap_allowance = 0.03;
     s.joining = RS_JOINING_FRICTIONLESS;
     s.friction_cone = RS_CONE_COULOMB;
     s.bottoming = RS_BOTTOMING_END;
@@ -156,6 +158,11 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
     static const char *const slows[] = {"contact", "collision", NULL};
     s->slow_touchdown = (rs_slow_touchdown)rs_config_choice(rd, map, "slow_touchdown", slows,
                                                             d.slow_touchdown, false);
+    static const char *const overlaps[] = {"speed", "position", NULL};
+    s->overlap_correction = (rs_overlap_correction)rs_config_choice(
+        rd, map, "overlap_correction", overlaps, d.overlap_correction, false);
+    s->overlap_allowance = rs_config_quantity_in(rd, map, "overlap_allowance", RS_DIM_LENGTH,
+                                                 d.overlap_allowance, false, 0.0, 0.5);
     static const char *const cones[] = {"ode", "coulomb", NULL};
     s->friction_cone = (rs_friction_cone)rs_config_choice(rd, map, "friction_cone", cones,
                                                           d.friction_cone, false);

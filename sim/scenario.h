@@ -65,6 +65,11 @@ typedef enum rs_slow_touchdown { RS_SLOW_CONTACT = 0, RS_SLOW_COLLISION } rs_slo
  * equally, whatever each point's load), or each at Coulomb's mu N (re-solved; sim/contact.c). */
 typedef enum rs_friction_cone { RS_CONE_ODE = 0, RS_CONE_COULOMB } rs_friction_cone;
 
+/* How sustained contact takes out an overlap: by a speed the body keeps (ODE's error reduction,
+ * at most contact_correction_speed), or, beyond overlap_allowance, by moving the body
+ * (sim/overlap.c). */
+typedef enum rs_overlap_correction { RS_OVERLAP_SPEED = 0, RS_OVERLAP_POSITION } rs_overlap_correction;
+
 typedef enum rs_point_rule { RS_POINT_DEEPEST = 0, RS_POINT_MIDDLE, RS_POINT_PRESSURE } rs_point_rule;
 
 typedef struct rs_sim_settings {
@@ -86,6 +91,8 @@ typedef struct rs_sim_settings {
     double contact_stiffness;        /* N/m per contact point of sustained contact */
     double contact_damping;          /* N s/m per contact point */
     double contact_correction_speed; /* m/s: the fastest an overlap is pushed out */
+    rs_overlap_correction overlap_correction; /* how an overlap is taken out */
+    double overlap_allowance;        /* m: with position, the overlap left to the contact spring */
     rs_joining joining;              /* what a part touching during an impact gets */
     rs_bottoming bottoming;          /* what an impact does when its region bottoms out */
     rs_slow_touchdown slow_touchdown; /* a closing touchdown with no representative impact */

@@ -100,6 +100,8 @@ static void test_bottoming_and_arrest_keep_newtons_second_law(void **state)
     check_momentum(DEFAULT_SCENARIO, sets, 7);
     const char *phased[] = {"settings.impulse=phased"};
     check_momentum(DEFAULT_SCENARIO, phased, 1);
+    const char *lifted[] = {"settings.overlap_correction=position", "launch.speed=40mph"};
+    check_momentum(DEFAULT_SCENARIO, lifted, 2);   /* the lift moves the body, not its momentum */
 }
 
 /* The impacts' share, booked step by step as their pulses act, is what their records say they

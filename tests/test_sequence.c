@@ -257,7 +257,8 @@ static void check_energy(const char *const *sets, int n)
     assert_close(o->energy_final, energy_of(sc, &o->rest), 1e-9 * o->energy_initial);
     assert_true(o->energy_final < o->energy_initial);
     double accounted = o->energy_final + o->energy_impacts + o->energy_contact -
-                       o->energy_flight_drift - o->energy_contact_drift;
+                       o->energy_flight_drift - o->energy_contact_drift -
+                       o->energy_overlap_correction;
     assert_close(accounted, o->energy_initial, 1e-6 * o->energy_initial);
     assert_true(o->energy_impacts > 0.0);
     assert_true(o->energy_contact > 0.0);
@@ -281,6 +282,36 @@ static void run_default(const char *const *sets, int n, rs_run *run)
     rs_scenario *sc = default_scenario(sets, n);
     simulate_ok(sc, run);
     free(sc);
+}
+
+/* settings.overlap_correction (sim/overlap.c). The default's last impact, the landing on all four
+ * wheels at 2.3 m/s, spreads its impulse over the wheels' 0.225 s, in which the wheels sink 0.36 m;
+ * with `speed` ODE's error reduction pushes them out at most contact_correction_speed, and rest
+ * (0.05 m/s) comes while they are still 0.4 m deep. With `position` the overlap beyond the
+ * allowance is taken out by moving the body: at rest no part is 2 cm deep (issue 9's bound), the
+ * energy account still closes with the lift's potential energy booked apart (a gain: the CG
+ * raised about 0.4 m over the run, 7.9 kJ or 4 % of the launch energy when this was written;
+ * it is m g times the lift, so it is bounded by the overlap the impacts leave: under 5 %), and
+ * the lift changes no velocity, so Newton's second law over the run
+ * holds (tests/test_ground_budget.c). */
+static void test_overlap_correction_by_position(void **state)
+{
+    (void)state;
+    static const char *const position[] = {"settings.overlap_correction=position"};
+    rs_run speed = {0}, lifted = {0};
+    run_default(NULL, 0, &speed);
+    run_default(position, 1, &lifted);
+    print_message("rest overlap %.3f m with speed, %.3f m with position; lifted %.0f J\n",
+                  speed.outcome.rest_penetration, lifted.outcome.rest_penetration,
+                  lifted.outcome.energy_overlap_correction);
+    assert_true(speed.outcome.rest_penetration > 0.1);
+    assert_true(speed.outcome.energy_overlap_correction == 0.0);
+    assert_true(lifted.outcome.rest_penetration < 0.02);
+    assert_true(lifted.outcome.energy_overlap_correction > 0.0);
+    assert_true(lifted.outcome.energy_overlap_correction < 0.05 * lifted.outcome.energy_initial);
+    rs_run_free(&speed);
+    rs_run_free(&lifted);
+    check_energy(position, 1);
 }
 
 /* Halving the steps and the touchdown tolerance changes neither the quarter-turns nor the rest
@@ -1042,6 +1073,7 @@ int main(void)
         cmocka_unit_test(test_pose_roll_limit),
         cmocka_unit_test(test_curb_trip_carries_the_sedan_over_at_some_speeds),
         cmocka_unit_test(test_friction_cone),
+        cmocka_unit_test(test_overlap_correction_by_position),
         cmocka_unit_test(test_rest_is_when_it_stopped),
         cmocka_unit_test(test_default_rollover_is_plausible),
     };

@@ -47,6 +47,9 @@ static cJSON *settings_json(const rs_scenario *sc)
     cJSON_AddNumberToObject(o, "contact_stiffness_npm", s->contact_stiffness);
     cJSON_AddNumberToObject(o, "contact_damping_nspm", s->contact_damping);
     cJSON_AddNumberToObject(o, "contact_correction_speed_mps", s->contact_correction_speed);
+    static const char *const overlaps[] = {"speed", "position"};
+    cJSON_AddStringToObject(o, "overlap_correction", overlaps[s->overlap_correction]);
+    cJSON_AddNumberToObject(o, "overlap_allowance_m", s->overlap_allowance);
     static const char *const joinings[] = {"frictionless", "contact", "region"};
     cJSON_AddStringToObject(o, "joining", joinings[s->joining]);
     static const char *const bottomings[] = {"end", "arrest"};
@@ -303,6 +306,7 @@ cJSON *rs_summary_json(const rs_scenario *sc, const rs_run *run, const char *con
     cJSON_AddNumberToObject(j, "energy_contact_j", o->energy_contact);
     cJSON_AddNumberToObject(j, "energy_flight_drift_j", o->energy_flight_drift);
     cJSON_AddNumberToObject(j, "energy_contact_drift_j", o->energy_contact_drift);
+    cJSON_AddNumberToObject(j, "energy_overlap_correction_j", o->energy_overlap_correction);
     cJSON_AddNumberToObject(j, "max_penetration_m", o->max_penetration);
     cJSON_AddNumberToObject(j, "max_penetration_time_s", o->max_penetration_time);
     cJSON_AddStringToObject(j, "max_penetration_part",
@@ -460,6 +464,10 @@ void rs_print_run_report(FILE *out, const rs_scenario *sc, const rs_run *run, co
             rs_format_quantity(a, sizeof a, fabs(drift), RS_DIM_ENERGY, u, 0),
             drift_part(b, sizeof b, o->energy_flight_drift, u),
             drift_part(c, sizeof c, o->energy_contact_drift, u));
+    if (o->energy_overlap_correction != 0.0)   /* a gain of potential energy: taken from the right */
+        fprintf(out, "          - lifted out of the ground %s (settings.overlap_correction: "
+                     "position)\n",
+                rs_format_quantity(a, sizeof a, o->energy_overlap_correction, RS_DIM_ENERGY, u, 0));
     /* More than the contact spring's static deflection (5 mm): say so rather than hide it. */
     if (o->rest_penetration > 0.02)
         fprintf(out, "  note: at the end %s is %.2f %s into the ground, the crush of an impact "
