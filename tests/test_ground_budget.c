@@ -88,6 +88,9 @@ static void test_rollsim_contact_solver_keeps_newtons_second_law(void **state)
     check_momentum(DEFAULT_SCENARIO, sets, 1);
     check_momentum(DEFAULT_SCENARIO, sets, 2);
     check_momentum(CURB_SCENARIO, sets, 1);
+    const char *lifted[] = {"settings.contact_solver=rollsim",
+                            "settings.overlap_correction=position", "launch.speed=40mph"};
+    check_momentum(DEFAULT_SCENARIO, lifted, 3);
 }
 
 /* The curb: a second piece of ground, struck on its face. */
@@ -111,6 +114,8 @@ static void test_bottoming_and_arrest_keep_newtons_second_law(void **state)
     check_momentum(DEFAULT_SCENARIO, sets, 7);
     const char *phased[] = {"settings.impulse=phased"};
     check_momentum(DEFAULT_SCENARIO, phased, 1);
+    const char *lifted[] = {"settings.overlap_correction=position", "launch.speed=40mph"};
+    check_momentum(DEFAULT_SCENARIO, lifted, 2);   /* the lift moves the body, not its momentum */
 }
 
 /* The impacts' share, booked step by step as their pulses act, is what their records say they
