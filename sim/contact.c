@@ -335,7 +335,7 @@ static void set_up_problem(const run_context *c, const rs_body_state *s, double 
     double hc = c->set->contact_step, kp = c->set->contact_stiffness, kd = c->set->contact_damping;
     p->normal_erp = hc * kp / (hc * kp + kd);
     p->normal_cfm = 1.0 / (hc * kp + kd);
-    p->max_correcting_speed = c->set->contact_correction_speed;
+    p->max_correcting_speed = seq_max_correcting_speed(c->set);   /* as the ODE world's */
     p->tolerance = SOLVER_TOLERANCE;
     p->max_sweeps = SOLVER_SWEEPS;
     p->point_count = count;

@@ -174,6 +174,14 @@ int seq_roll_angle_and_axis(const double R[9], double *roll, double l[3])
 
 /* ---- the ODE world --------------------------------------------------------------------- */
 
+/* Deep overlaps (a part that sank during its impact) come out slowly, not as a launch. With
+ * overlap_correction: position they come out by moving the body, and the contact spring is
+ * given no more than the allowance: its push is its own, uncapped. */
+double seq_max_correcting_speed(const rs_sim_settings *s)
+{
+    return s->overlap_correction == RS_OVERLAP_POSITION ? dInfinity : s->contact_correction_speed;
+}
+
 static int create_world(run_context *c)
 {
     const rs_vehicle *v = &c->sc->vehicle;
@@ -185,12 +193,7 @@ static int create_world(run_context *c)
                                          c->threading);
     dWorldSetGravity(c->world, 0, 0, 0);
     dWorldSetContactSurfaceLayer(c->world, 0.0);
-    /* Deep overlaps (a part that sank during its impact) come out slowly, not as a launch. With
-     * overlap_correction: position they come out by moving the body, and the contact spring is
-     * given no more than the allowance: its push is its own, uncapped. */
-    dWorldSetContactMaxCorrectingVel(c->world, c->set->overlap_correction == RS_OVERLAP_POSITION
-                                                   ? dInfinity
-                                                   : c->set->contact_correction_speed);
+    dWorldSetContactMaxCorrectingVel(c->world, seq_max_correcting_speed(c->set));
     c->body = dBodyCreate(c->world);
     dMass mass;
     dMassSetParameters(&mass, v->mass, 0, 0, 0, v->inertia[0][0], v->inertia[1][1],

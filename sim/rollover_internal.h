@@ -133,6 +133,8 @@ int seq_roll_plane(const double R[9], const double n[3], double l[3], double t[3
  * neither set, when the nose points straight up or down. */
 int seq_roll_angle_and_axis(const double R[9], double *roll, double l[3]);
 void seq_set_mode(run_context *c, mode m);
+/* The cap on a contact's correction of its overlap (dWorldSetContactMaxCorrectingVel), m/s. */
+double seq_max_correcting_speed(const rs_sim_settings *s);
 
 /* ---- sim/flight.c ------------------------------------------------------------------------ */
 

@@ -517,6 +517,27 @@ static void test_default_rollover_with_the_rollsim_solver(void **state)
     for (int k = 0; k < 2; k++) rs_run_free(&runs[k]);
 }
 
+/* settings.overlap_correction: position with the rollsim solver: the contact spring's push is
+ * uncapped, as the ODE world's is then (sim/rollover.c, seq_max_correcting_speed), so no part
+ * rests 2 cm deep (with the cap of `speed` left on, the default rested 3 cm deep on its wheels). */
+static void test_overlap_correction_by_position_with_the_rollsim_solver(void **state)
+{
+    (void)state;
+    const char *sets[] = {"settings.contact_solver=rollsim", "settings.overlap_correction=position"};
+    char err[512] = "";
+    rs_scenario *sc = load_scenario(DEFAULT_SCENARIO, sets, 2, err, sizeof err);
+    if (!sc) fail_msg("%s", err);
+    rs_run run;
+    memset(&run, 0, sizeof run);
+    assert_int_equal(rs_simulate(sc, &run), 0);
+    print_message("rollsim solver, overlap_correction position: rest %.4f m deep\n",
+                  run.outcome.rest_penetration);
+    assert_true(run.outcome.energy_overlap_correction > 0.0);   /* the lift acted */
+    assert_true(run.outcome.rest_penetration < 0.02);
+    rs_run_free(&run);
+    free(sc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -529,6 +550,7 @@ int main(void)
         cmocka_unit_test(test_a_holding_point_is_odes),
         cmocka_unit_test(test_a_rolling_point_has_an_elliptic_cone),
         cmocka_unit_test(test_default_rollover_with_the_rollsim_solver),
+        cmocka_unit_test(test_overlap_correction_by_position_with_the_rollsim_solver),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
