@@ -523,7 +523,8 @@ static void test_default_rollover_with_the_rollsim_solver(void **state)
 static void test_overlap_correction_by_position_with_the_rollsim_solver(void **state)
 {
     (void)state;
-    const char *sets[] = {"settings.contact_solver=rollsim", "settings.overlap_correction=position"};
+    const char *sets[] = {"settings.contact_solver=rollsim",
+                          "settings.overlap_correction=position"};
     char err[512] = "";
     rs_scenario *sc = load_scenario(DEFAULT_SCENARIO, sets, 2, err, sizeof err);
     if (!sc) fail_msg("%s", err);
