@@ -4,8 +4,9 @@
  * The body being one, its Delassus matrix W = J M^-1 J^T (3N x 3N) has rank 6: a sweep does not
  * need it stored. Each point keeps its rows of J and of M^-1 J^T and its own 3x3 block of W; the
  * others' forces reach it through the velocity change they make, u = M^-1 J^T lambda, so that
- * row i of W lambda is J_i u. That is Gauss-Seidel on W itself, in 6N operations a point instead
- * of 9N, and 60 doubles a point instead of 9N^2. */
+ * row i of W lambda is J_i u. That is Gauss-Seidel on W itself, at a cost a point that does not
+ * grow with N (its three rows against u, and u's update: 36 products each) where a stored W's
+ * rows take 9N, and in 59 doubles a point instead of 9N^2. */
 #include "sim/contact_solver.h"
 
 #include <math.h>
