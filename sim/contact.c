@@ -314,7 +314,7 @@ _Static_assert(MAX_CONTACTS <= RS_CONTACT_SOLVER_MAX_POINTS, "a step's points fi
 /* The convergence test of rollsim's contact solver: no contact point's velocity after the step
  * changed by more than this in its last sweep (m/s; a step's weight is g h = 0.1 m/s of it). At
  * 1e-6 m/s, 142 of the contact steps of tools/fidelity.py's 364 runs took all 500 sweeps, each
- * then within 1.2e-5 m/s; at 1e-5 none of them did. */
+ * then within 1.2e-5 m/s; at 1e-5 none of them did (345 took more than 100, 441 at most). */
 #define SOLVER_TOLERANCE 1e-5
 #define SOLVER_SWEEPS 500
 
