@@ -12,7 +12,7 @@
  * - sim/impact_geometry.c: the representative pose and contact geometry of an impact;
  * - sim/impact_sequence.c: the impact model of a touchdown and its impulse over its duration,
  *   bottoming, arrest and joining;
- * - sim/contact.c: sustained contact (ODE's contact joints);
+ * - sim/contact.c: sustained contact (ODE's contact joints, or sim/contact_solver.c's step);
  * - sim/outcome.c: the roll, the trip, quarter-turn segments, the trajectory and the outcome. */
 #ifndef ROLLSIM_SIM_ROLLOVER_INTERNAL_H
 #define ROLLSIM_SIM_ROLLOVER_INTERNAL_H
@@ -68,6 +68,9 @@ typedef struct run_context {
      * were written) starts from 1. */
     double cone_scale[RS_VEHICLE_MAX_PARTS][CONE_POINTS];
     int cone_step[RS_VEHICLE_MAX_PARTS];
+    /* settings.contact_solver: rollsim: each contact point's force (world, N) in the last contact
+     * step, by part and place as cone_scale: the next step's first guess. */
+    double warm_force[RS_VEHICLE_MAX_PARTS][CONE_POINTS][3];
     unsigned touching[RS_VEHICLE_MAX_PARTS];   /* bit k: in sustained contact with piece k at the
                                                 * last step */
     double roll;                           /* accumulated roll, rad */
@@ -130,6 +133,8 @@ int seq_roll_plane(const double R[9], const double n[3], double l[3], double t[3
  * neither set, when the nose points straight up or down. */
 int seq_roll_angle_and_axis(const double R[9], double *roll, double l[3]);
 void seq_set_mode(run_context *c, mode m);
+/* The cap on a contact's correction of its overlap (dWorldSetContactMaxCorrectingVel), m/s. */
+double seq_max_correcting_speed(const rs_sim_settings *s);
 
 /* ---- sim/flight.c ------------------------------------------------------------------------ */
 

@@ -275,6 +275,10 @@ static void test_energy_bookkeeping(void **state)
     check_energy(NULL, 0);
     check_energy((const char *const[]){"launch.speed=25mph"}, 1);
     check_energy((const char *const[]){"launch.speed=33mph"}, 1);
+    /* settings.contact_solver: rollsim (sim/contact_solver.c): the same steps, its forces where
+     * ODE's feedback was (the default drifts 535 J of 34.9 kJ, the 33 mph run 402 of 14.7 kJ). */
+    check_energy((const char *const[]){"settings.contact_solver=rollsim"}, 1);
+    check_energy((const char *const[]){"settings.contact_solver=rollsim", "launch.speed=33mph"}, 2);
 }
 
 static void run_default(const char *const *sets, int n, rs_run *run)
@@ -319,17 +323,25 @@ static void test_overlap_correction_by_position(void **state)
 static void test_convergence(void **state)
 {
     (void)state;
-    static const char *const halved[] = {"settings.flight_step=0.5ms", "settings.contact_step=0.5ms",
-                                         "settings.touchdown_tolerance=0.005ms"};
-    rs_run a = {0}, b = {0};
-    run_default(NULL, 0, &a);
-    run_default(halved, 3, &b);
-    assert_int_equal(a.outcome.quarter_turns, b.outcome.quarter_turns);
-    assert_int_equal(a.outcome.rest_orientation, b.outcome.rest_orientation);
-    assert_close(b.outcome.roll_distance, a.outcome.roll_distance, 0.01 * a.outcome.roll_distance);
-    assert_close(b.outcome.travel_distance, a.outcome.travel_distance, 0.01 * a.outcome.travel_distance);
-    rs_run_free(&a);
-    rs_run_free(&b);
+    /* With each contact solver: ODE's, and rollsim's (21.51 m at the default steps, 21.58 m at
+     * these). */
+    static const char *const solver[2] = {"settings.contact_solver=ode",
+                                          "settings.contact_solver=rollsim"};
+    for (int k = 0; k < 2; k++) {
+        const char *const halved[] = {"settings.flight_step=0.5ms", "settings.contact_step=0.5ms",
+                                      "settings.touchdown_tolerance=0.005ms", solver[k]};
+        rs_run a = {0}, b = {0};
+        run_default(&solver[k], 1, &a);
+        run_default(halved, 4, &b);
+        assert_int_equal(a.outcome.quarter_turns, b.outcome.quarter_turns);
+        assert_int_equal(a.outcome.rest_orientation, b.outcome.rest_orientation);
+        assert_close(b.outcome.roll_distance, a.outcome.roll_distance,
+                     0.01 * a.outcome.roll_distance);
+        assert_close(b.outcome.travel_distance, a.outcome.travel_distance,
+                     0.01 * a.outcome.travel_distance);
+        rs_run_free(&a);
+        rs_run_free(&b);
+    }
 }
 
 /* The state hash of the default scenario, stored when the model last changed on purpose: a
@@ -607,13 +619,16 @@ static void test_curb_trip(void **state)
 /* settings.friction_cone (sim/contact.c): the Ford sliding sideways at 8 m/s on its locked
  * wheels. ODE's LCP shares the friction about equally among the four tires, so the trailing
  * ones, lightly loaded, slide at more than twice mu N (the total is right); with coulomb each
- * sliding point is at mu N to within 3 %, and the slide is v^2 / (2 mu g) to 1 %. */
+ * sliding point is at mu N to within 3 %, and the slide is v^2 / (2 mu g) to 1 %. With
+ * settings.contact_solver: rollsim (sim/contact_solver.c, friction_cone not entering) every point
+ * is at mu N to the roundings in one solve, and the slide is v^2 / (2 mu g) to 1 %. */
 static void test_friction_cone(void **state)
 {
     (void)state;
-    const char *const cones[2] = {"settings.friction_cone=ode", "settings.friction_cone=coulomb"};
-    double ratio[2], travel[2];
-    for (int k = 0; k < 2; k++) {
+    const char *const cones[3] = {"settings.friction_cone=ode", "settings.friction_cone=coulomb",
+                                  "settings.contact_solver=rollsim"};
+    double ratio[3], travel[3];
+    for (int k = 0; k < 3; k++) {
         char err[512] = "";
         rs_scenario *sc = scenario_from_text(
             "type: initial\nvehicle: " FORD_SUV "\n"
@@ -629,14 +644,15 @@ static void test_friction_cone(void **state)
         double mu = sc->vehicle.parts[0].contact.sliding_friction;
         assert_int_equal(sc->vehicle.parts[0].kind, RS_PART_WHEEL);
         double expected = 8.0 * 8.0 / (2.0 * mu * sc->gravity);
-        print_message("%s: the largest |F_t| / mu N %.3f; slid %.3f m, v^2 / 2 mu g %.3f m\n",
+        print_message("%s: the largest |F_t| / mu N %.6f; slid %.3f m, v^2 / 2 mu g %.3f m\n",
                       cones[k], ratio[k], travel[k], expected);
-        if (k == 1) assert_close(travel[k], expected, 0.01 * expected);
+        if (k >= 1) assert_close(travel[k], expected, 0.01 * expected);
         rs_run_free(&run);
         free(sc);
     }
     assert_true(ratio[0] > 2.0);
     assert_true(ratio[1] < 1.03);
+    assert_true(ratio[2] < 1.0 + 1e-9);
 }
 
 static void test_curb_trip_carries_the_sedan_over_at_some_speeds(void **state)
