@@ -355,26 +355,52 @@ bool seq_pulse_share(const impact_pulse *p, double from, double to, double *over
     return true;
 }
 
+/* Adds pulse p's share of [t, t + h] to s, the pulse ending at `end` (its own end or before);
+ * returns the energy it added. Moved and turned as well (ODE turned the body by the angular
+ * velocity it had). */
+static double apply_pulse(run_context *c, const impact_pulse *p, double end, double t, double h,
+                          rs_body_state *s)
+{
+    impact_pulse until = *p;
+    until.end = end;
+    double overlap, displacement, turn[3];
+    if (!seq_pulse_share(&until, t, t + h, &overlap, &displacement)) return 0.0;
+    double before = seq_mechanical_energy(c, s);
+    for (int k = 0; k < 3; k++) {
+        s->position[k] += p->acceleration[k] * displacement;
+        s->velocity[k] += p->acceleration[k] * overlap;
+        s->angular_velocity[k] += p->angular[k] * overlap;
+        turn[k] = p->angular[k] * displacement;
+    }
+    rs_quat_turn(s->orientation, turn);
+    return seq_mechanical_energy(c, s) - before;
+}
+
 /* Adds the impacts' share of [t, t + h] to s; the energy each adds goes into work[]. */
 void seq_apply_pulses(run_context *c, double t, double h, rs_body_state *s,
                       double work[MAX_PULSES])
 {
-    for (int i = 0; i < c->pulse_count; i++) {
-        const impact_pulse *p = &c->pulses[i];
-        double overlap, displacement, turn[3];
-        work[i] = 0.0;
-        /* Moved and turned as well (ODE turned the body by the angular velocity it had). */
-        if (!seq_pulse_share(p, t, t + h, &overlap, &displacement)) continue;
-        double before = seq_mechanical_energy(c, s);
-        for (int k = 0; k < 3; k++) {
-            s->position[k] += p->acceleration[k] * displacement;
-            s->velocity[k] += p->acceleration[k] * overlap;
-            s->angular_velocity[k] += p->angular[k] * overlap;
-            turn[k] = p->angular[k] * displacement;
-        }
-        rs_quat_turn(s->orientation, turn);
-        work[i] = seq_mechanical_energy(c, s) - before;
-    }
+    for (int i = 0; i < c->pulse_count; i++)
+        work[i] = apply_pulse(c, &c->pulses[i], c->pulses[i].end, t, h, s);
+}
+
+/* An impact is dissipative: its structure cannot give back more than it took. The spread
+ * impulse can: it goes on pushing a contact point that other contacts have turned away (the
+ * planar model alone never adds energy: "Is it an impact?"). So after each step an impact
+ * whose next step would give back more than it has taken so far, with a margin of half a step,
+ * ends there (its pulses stop at this step's end, as a bottomed impact's do). The next step is
+ * judged from this state, its length the mode's step; what other contacts do in it is not
+ * foreseen, hence the margin. */
+#define SPENT_MARGIN 1.5
+static bool impact_spent(run_context *c, const rs_body_state *s, int impact)
+{
+    double h = c->mode == MODE_CONTACT ? c->set->contact_step : c->set->flight_step;
+    rs_body_state next = *s;
+    double work = 0.0;
+    for (int i = 0; i < c->pulse_count; i++)
+        if (c->pulses[i].impact == impact)
+            work += apply_pulse(c, &c->pulses[i], c->pulses[i].end, s->time, h, &next);
+    return c->run->impacts[impact].energy_dissipated - SPENT_MARGIN * work < 0.0;
 }
 
 /* Books the pulses' work of an accepted step against their impacts, and drops finished ones. */
@@ -386,6 +412,19 @@ void seq_accept_pulses(run_context *c, const double work[MAX_PULSES], const rs_b
         rs_impact_record *rec = &c->run->impacts[c->pulses[i].impact];
         rec->energy_dissipated -= work[i];
         c->run->outcome.energy_impacts -= work[i];
+    }
+    for (int i = 0; i < c->pulse_count; i++) {   /* spent impacts end now */
+        rs_impact_record *rec = &c->run->impacts[c->pulses[i].impact];
+        if (c->pulses[i].end <= s->time + 1e-9 || !impact_spent(c, s, c->pulses[i].impact))
+            continue;
+        if (rec->spent == 0.0) rec->spent = fmax(s->time - rec->time, 1e-9);
+        for (int j = 0; j < c->pulse_count; j++)
+            if (c->pulses[j].impact == c->pulses[i].impact)
+                c->pulses[j].end = fmax(c->pulses[j].start, fmin(c->pulses[j].end, s->time));
+        rec->undisturbed = false;
+    }
+    for (int i = 0; i < c->pulse_count; i++) {
+        rs_impact_record *rec = &c->run->impacts[c->pulses[i].impact];
         if (c->pulses[i].end > s->time + 1e-9) {
             c->pulses[kept++] = c->pulses[i];
             continue;

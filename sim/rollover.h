@@ -51,6 +51,9 @@ typedef struct rs_impact_record {
     int bottomed_part;               /* the part that bottomed out, or -1 */
     int arrests;                     /* settings.bottoming: arrest: how often its region was
                                       * stopped at the crush depth (bottomed: the first time) */
+    double spent;                    /* s after first touch when its pulses had given back all
+                                      * the energy it took, and it ended there (an impact never
+                                      * adds energy); 0 when it did not */
     /* How its change (result.change; the gravity impulse g dt n acts at a constant rate over
      * dt but for literal) acted, per settings.impulse: a share compression_share at a constant
      * rate over [time, time + compression_time] (at touchdown if that is 0), the rest at a

@@ -45,7 +45,7 @@ rs_sim_settings rs_default_sim_settings(void)
     s.overlap_allowance = 0.03;
     s.joining = RS_JOINING_FRICTIONLESS;
     s.friction_cone = RS_CONE_COULOMB;
-    s.contact_solver = RS_SOLVER_ODE;
+    s.contact_solver = RS_SOLVER_ROLLSIM;
     s.bottoming = RS_BOTTOMING_END;
     s.free_rolling_wheels = false;
     s.rolling_resistance = 0.015;

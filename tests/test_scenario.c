@@ -169,7 +169,7 @@ static void test_default_scenario_settings_are_the_defaults(void **state)
     assert_int_equal(s->max_impacts, d.max_impacts);
     assert_int_equal(s->friction_cone, d.friction_cone);
     assert_int_equal(s->contact_solver, d.contact_solver);
-    assert_int_equal(s->contact_solver, RS_SOLVER_ODE);
+    assert_int_equal(s->contact_solver, RS_SOLVER_ROLLSIM);
     assert_close(s->trajectory_rate, d.trajectory_rate, 0.0);
     assert_close(s->trajectory_rate, 1000.0, 0.0);
     /* The ground: flat, J2114's level concrete (the scenario's ground.surface). */
@@ -272,13 +272,13 @@ static void test_several_sets_apply_together(void **state)
     free(sc);
 }
 
-/* settings.contact_solver: ode (the default) or rollsim; anything else names both. */
+/* settings.contact_solver: rollsim (the default) or ode; anything else names both. */
 static void test_set_contact_solver(void **state)
 {
     (void)state;
-    const char *const sets[] = {"settings.contact_solver=rollsim"};
+    const char *const sets[] = {"settings.contact_solver=ode"};
     rs_scenario *sc = load_or_fail(DEFAULT_SCENARIO, sets, 1);
-    assert_int_equal(sc->settings.contact_solver, RS_SOLVER_ROLLSIM);
+    assert_int_equal(sc->settings.contact_solver, RS_SOLVER_ODE);
     free(sc);
     const char *const wrong[] = {"settings.contact_solver=lcp"};
     expect_load_failure(DEFAULT_SCENARIO, wrong, 1,

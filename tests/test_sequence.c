@@ -346,9 +346,10 @@ static void test_convergence(void **state)
 
 /* The state hash of the default scenario, stored when the model last changed on purpose: a
  * change here is a change of results (update it only with a note saying why). Last changed:
- * settings.friction_cone: coulomb by default, each sliding contact point's friction at mu N
- * (issue 9, docs/sequence.md "Sustained contact and rest"). */
-#define DEFAULT_STATE_HASH 0x4fd56a4a81f9d489ULL
+ * settings.contact_solver: rollsim by default, rollsim's own contact step for the one body,
+ * Coulomb's law exact at every point in one solve (issue 10; docs/sequence.md "Sustained contact
+ * and rest"). Before it, 4fd56a4a81f9d489: friction_cone: coulomb by default. */
+#define DEFAULT_STATE_HASH 0x7859f049b8f43291ULL
 
 static void test_determinism(void **state)
 {
@@ -594,17 +595,20 @@ static void test_curb_trip(void **state)
         /* the trip is the curb strike, not the tires settling on the road at the start */
         assert_close(run.outcome.trip_time, first->time, 0.0);
         /* Where it comes to rest is a knife edge at any one speed (the next test holds it over
-         * 23-28 mph): at the scenario's 25 mph the sedan is carried over the curb with
-         * friction_cone ode and comes to rest on it with coulomb, the default. */
+         * 23-28 mph). At the scenario's 25 mph, as written, the sedan is carried over the curb
+         * (issue 9) with the defaults since 2026-12-18 (contact_solver rollsim, spent impacts
+         * ended): at rest at y 3.24 m, the far side at 3.15 m. It was carried over with ODE's
+         * friction (friction_cone ode) and came to rest on the curb with coulomb (y 2.86 m). */
         const rs_ground_piece *curb = &sc->ground.pieces[first->piece];
+        double far_side = curb->center[1] + curb->half_extents[1];
         print_message("  at rest at y = %.2f m, the curb's far side at %.2f m\n",
-                      run.outcome.rest.position[1], curb->center[1] + curb->half_extents[1]);
+                      run.outcome.rest.position[1], far_side);
+        if (k == 0) assert_true(run.outcome.rest.position[1] > far_side);
         /* issue 9: no impact adds energy (the tire used to bounce back off the curb face at
-         * its e 0.48, gaining 34 kJ). Not so at every speed: over 23-28 mph an impact of about
-         * half the runs adds some (the planar model's gravity impulse on a point behind the CG),
-         * with either friction_cone; docs/sequence.md. */
+         * its e 0.48, gaining 34 kJ; later the spread impulse of a third impact pushing a
+         * wheel that the contacts had turned away, 940 J, until spent impacts were ended) */
         for (int i = 0; i < run.impact_count; i++)
-            assert_true(run.impacts[i].energy_dissipated >= -1e-6);
+            assert_true(run.impacts[i].energy_dissipated >= 0.0);
         rs_run_free(&run);
         free(sc);
     }
@@ -625,8 +629,10 @@ static void test_curb_trip(void **state)
 static void test_friction_cone(void **state)
 {
     (void)state;
-    const char *const cones[3] = {"settings.friction_cone=ode", "settings.friction_cone=coulomb",
-                                  "settings.contact_solver=rollsim"};
+    const char *const cones[3][2] = {
+        {"settings.contact_solver=ode", "settings.friction_cone=ode"},
+        {"settings.contact_solver=ode", "settings.friction_cone=coulomb"},
+        {"settings.contact_solver=rollsim", "settings.friction_cone=coulomb"}};
     double ratio[3], travel[3];
     for (int k = 0; k < 3; k++) {
         char err[512] = "";
@@ -634,7 +640,7 @@ static void test_friction_cone(void **state)
             "type: initial\nvehicle: " FORD_SUV "\n"
             "initial: {position: [0 m, 0 m, 0.70 m], roll: 0 deg, pitch: 0 deg, yaw: 0 deg,\n"
             "          velocity: [0 m/s, 8 m/s, 0 m/s], body_rates: [0 rad/s, 0 rad/s, 0 rad/s]}\n",
-            &cones[k], 1, err, sizeof err);
+            cones[k], 2, err, sizeof err);
         if (!sc) fail_msg("%s", err);
         rs_run run = {0};
         simulate_ok(sc, &run);
@@ -645,7 +651,7 @@ static void test_friction_cone(void **state)
         assert_int_equal(sc->vehicle.parts[0].kind, RS_PART_WHEEL);
         double expected = 8.0 * 8.0 / (2.0 * mu * sc->gravity);
         print_message("%s: the largest |F_t| / mu N %.6f; slid %.3f m, v^2 / 2 mu g %.3f m\n",
-                      cones[k], ratio[k], travel[k], expected);
+                      k == 2 ? cones[k][0] : cones[k][1], ratio[k], travel[k], expected);
         if (k >= 1) assert_close(travel[k], expected, 0.01 * expected);
         rs_run_free(&run);
         free(sc);
@@ -658,7 +664,7 @@ static void test_friction_cone(void **state)
 static void test_curb_trip_carries_the_sedan_over_at_some_speeds(void **state)
 {
     (void)state;
-    int over = 0, runs = 0;
+    int over = 0, runs = 0, spent = 0;
     for (int i = 0; i <= 10; i++, runs++) {
         char speed[64], err[512];
         snprintf(speed, sizeof speed, "initial.velocity=[0, %.1f mph, 0]", 23.0 + 0.5 * i);
@@ -675,17 +681,25 @@ static void test_curb_trip_carries_the_sedan_over_at_some_speeds(void **state)
         double far_side = curb->center[1] + curb->half_extents[1];
         over += run.outcome.rest.position[1] > far_side;
         /* no impact's model gives energy (before 2026-12-17 the runs at 24, 25, 27.5 and 28 mph
-         * had one: eq. 5 with the weight impulse, on a slow touchdown behind the CG) */
-        for (int j = 0; j < run.impact_count; j++)
+         * had one: eq. 5 with the weight impulse, on a slow touchdown behind the CG), and no
+         * impact's pulses give back more than they took: an impact whose next step would is
+         * spent and ends (sim/impact_sequence.c, impact_spent; before it, about half of these
+         * runs had an impact adding up to a few kJ) */
+        for (int j = 0; j < run.impact_count; j++) {
             assert_true(run.impacts[j].result.energy_loss >= 0.0);
+            assert_true(run.impacts[j].energy_dissipated >= 0.0);
+            spent += run.impacts[j].spent > 0.0;
+        }
         print_message("  %.1f mph: at rest at y = %.2f m (the curb's far side at %.2f m), %d "
                       "quarter-turns\n", 23.0 + 0.5 * i, run.outcome.rest.position[1], far_side,
                       run.outcome.quarter_turns);
         rs_run_free(&run);
         free(sc);
     }
-    print_message("carried over the curb at %d of %d speeds\n", over, runs);
+    print_message("carried over the curb at %d of %d speeds; %d impacts spent\n", over, runs,
+                  spent);
     assert_true(over >= 3);
+    assert_true(spent >= 1);   /* the rule was needed, not idle */
 }
 
 /* Bottoming out (docs/sequence.md): with crush depths set, a part of an impact's region stops

@@ -570,7 +570,7 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
         {"de_share", "%"},    {"de_applied", e},    {"cx", x},            {"cy", x},
         {"cz", x},            {"net_dvy", v},       {"net_dvz", v},       {"net_dw", "deg/s"},
         {"undisturbed", "1"}, {"region", ""},       {"bottomed", "s"},    {"bottomed_part", ""},
-        {"arrests", "1"}};
+        {"arrests", "1"},     {"spent", "s"}};
     rs_csv_write_headings(f, columns, sizeof columns / sizeof columns[0]);
     for (int i = 0; i < run->impact_count; i++) {
         const rs_impact_record *r = &run->impacts[i];
@@ -579,7 +579,7 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
         char region[RS_VEHICLE_MAX_PARTS * (RS_PART_NAME_MAX + 1)];
         fprintf(f, "%d,%.6f,%s,%s,%s,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,"
                    "%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.2f,%.3f,%.2f,%.4f,%.4f,%.4f,"
-                   "%.4f,%.4f,%.3f,%d,%s,%.4f,%s,%d\n",
+                   "%.4f,%.4f,%.3f,%d,%s,%.4f,%s,%d,%.4f\n",
                 i + 1, r->time, sc->vehicle.parts[r->part].name,
                 rs_part_kind_name(sc->vehicle.parts[r->part].kind), r->surface, r->roll_angle * DEG,
                 rs_to_output(d->body.mass, RS_DIM_MASS, u),
@@ -606,7 +606,7 @@ int rs_write_impacts_csv(const char *path, const rs_scenario *sc, const rs_run *
                 r->net_change.roll_rate * DEG, r->undisturbed ? 1 : 0,
                 region_names(&sc->vehicle, r->contact_parts, region, sizeof region), r->bottomed,
                 r->bottomed_part >= 0 ? sc->vehicle.parts[r->bottomed_part].name : "",
-                r->arrests);
+                r->arrests, r->spent);
     }
     return rs_atomic_commit(&file, err, errlen);
 }

@@ -36,9 +36,9 @@ settings:                    # the model settings (docs/sequence.md); these are 
   friction_cone: coulomb     # each sliding contact point's friction at mu N (ode: as ODE's LCP
                              # shares it, up to several times mu N on a lightly loaded point;
                              # docs/sequence.md)
-  contact_solver: ode        # what steps sustained contact: ODE's dWorldStep (rollsim: rollsim's
-                             # own step for one body, Coulomb exact in one solve; friction_cone
-                             # then does not enter; docs/sequence.md)
+  contact_solver: rollsim    # what steps sustained contact: rollsim's own step for the one body,
+                             # Coulomb's law exact at every point in one solve (ode: ODE's
+                             # dWorldStep, with friction_cone above; docs/sequence.md)
   free_rolling_wheels: false # the test vehicle's wheels are taken as locked (in park): they
                              # slide at the tire friction any way (true: they roll freely)
   max_time: 30 s
