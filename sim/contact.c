@@ -1,8 +1,8 @@
-/* Sustained contact: ODE steps the body with gravity and contact joints (Coulomb friction) for
- * the points of the parts that touch, so a vehicle settles instead of hopping on the gravity
- * impulse of the impact model; or, with settings.contact_solver: rollsim, rollsim's own step of
- * the same body and points (sim/contact_solver.h), its forces written where ODE's joint
- * feedback would be. A part newly touching hard is an impact (sim/impact_sequence.c);
+/* Sustained contact: rollsim's own step of the body (settings.contact_solver: rollsim, the
+ * default; sim/contact_solver.h) with gravity and Coulomb friction at the points of the parts
+ * that touch, so a vehicle settles instead of hopping on the gravity impulse of the impact model;
+ * or, with contact_solver: ode, ODE's dWorldStep with contact joints, its joint feedback read
+ * where rollsim's forces are written. A part newly touching hard is an impact (sim/impact_sequence.c);
  * the vehicle is at rest when it has stayed slow for settings.rest_hold. */
 #include "sim/rollover_internal.h"
 

@@ -12,7 +12,8 @@
  * - sim/impact_geometry.c: the representative pose and contact geometry of an impact;
  * - sim/impact_sequence.c: the impact model of a touchdown and its impulse over its duration,
  *   bottoming, arrest and joining;
- * - sim/contact.c: sustained contact (ODE's contact joints, or sim/contact_solver.c's step);
+ * - sim/contact.c: sustained contact (sim/contact_solver.c's step, the default, or ODE's contact
+ *   joints); sim/overlap.c: its overlap correction by position;
  * - sim/outcome.c: the roll, the trip, quarter-turn segments, the trajectory and the outcome. */
 #ifndef ROLLSIM_SIM_ROLLOVER_INTERNAL_H
 #define ROLLSIM_SIM_ROLLOVER_INTERNAL_H
