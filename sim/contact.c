@@ -336,6 +336,7 @@ static void set_up_problem(const run_context *c, const rs_body_state *s, double 
     p->normal_erp = hc * kp / (hc * kp + kd);
     p->normal_cfm = 1.0 / (hc * kp + kd);
     p->max_correcting_speed = seq_max_correcting_speed(c->set);   /* as the ODE world's */
+    p->cap_separation = c->set->overlap_correction == RS_OVERLAP_SEPARATION;
     p->tolerance = SOLVER_TOLERANCE;
     p->max_sweeps = SOLVER_SWEEPS;
     p->point_count = count;

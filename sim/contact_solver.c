@@ -23,6 +23,9 @@ typedef struct point_rows {
     double turning[3][3];         /* I^-1 (arm x direction): M^-1 J^T's angular part */
     double block[3][3];           /* W's diagonal block, plus cfm / h on its diagonal */
     double normal_inverse;        /* 1 / block[0][0] */
+    bool capped;                  /* cap_separation and the spring would push out faster */
+    double capped_rhs;            /* the normal row's rhs for separating at the cap (no cfm) */
+    double hard_inverse;          /* 1 / (block[0][0] - cfm[0]) */
     double stick[2][2];           /* the tangential pair's block G, inverted */
     double scaled[2][2];          /* S G S, S = diag(mu): G in the cone's scaled coordinates */
     double rhs[3];                /* c / h - J (v / h + M^-1 f_ext) */
@@ -107,6 +110,8 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
     double depth = cp->depth > 0.0 ? cp->depth : 0.0;
     double pushout = h_inverse * p->normal_erp * depth;
     double correction = pushout > p->max_correcting_speed ? p->max_correcting_speed : pushout;
+    r->capped = p->cap_separation && pushout > p->max_correcting_speed;
+    if (r->capped) correction = pushout;   /* the spring in full; the cap on the separation */
     r->cfm[NORMAL] = p->normal_cfm * h_inverse;
     r->cfm[TANGENT1] = r->cfm[TANGENT2] = p->friction_cfm * h_inverse;
     for (int a = 0; a < 3; a++) {
@@ -119,6 +124,12 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
                                      rs_dot(r->moment[a], free->angular));
     }
     r->normal_inverse = 1.0 / r->block[NORMAL][NORMAL];
+    if (r->capped) {
+        r->capped_rhs = p->max_correcting_speed * h_inverse -
+                        (rs_dot(r->direction[NORMAL], free->linear) +
+                         rs_dot(r->moment[NORMAL], free->angular));
+        r->hard_inverse = 1.0 / (r->block[NORMAL][NORMAL] - r->cfm[NORMAL]);
+    }
     double g00 = r->block[1][1], g01 = r->block[1][2], g10 = r->block[2][1], g11 = r->block[2][2];
     double det_inverse = 1.0 / (g00 * g11 - g01 * g10);
     r->stick[0][0] = g11 * det_inverse;
@@ -206,6 +217,10 @@ static void relax_point(point_rows *r, double inverse_mass, body_motion *u)
         w[k] = rs_dot(r->direction[k], u->linear) + rs_dot(r->moment[k], u->angular) +
                r->cfm[k] * r->force[k] - r->rhs[k];
     double normal = r->force[NORMAL] - w[NORMAL] * r->normal_inverse;
+    if (r->capped) {   /* the spring's force, or less: what brings the point out at the cap */
+        double separation = w[NORMAL] - r->cfm[NORMAL] * r->force[NORMAL] + r->rhs[NORMAL];
+        normal = fmin(normal, r->force[NORMAL] - (separation - r->capped_rhs) * r->hard_inverse);
+    }
     if (!(normal > 0.0)) normal = 0.0;
     change[NORMAL] = normal - r->force[NORMAL];
     r->force[NORMAL] = normal;

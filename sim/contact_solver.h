@@ -66,6 +66,11 @@ typedef struct rs_contact_problem {
      * friction row's CFM, and dWorldSetContactMaxCorrectingVel. */
     double normal_erp, normal_cfm, friction_cfm;
     double max_correcting_speed;   /* m/s */
+    /* How max_correcting_speed acts: false, as ODE's (c capped: the spring is weakened, and a
+     * point loaded with more than max_correcting_speed / cfm sinks however deep it is); true,
+     * on the point's separation: the spring's force in full, but never more than brings the
+     * point out at max_correcting_speed. */
+    bool cap_separation;
     double tolerance;              /* m/s: the largest change of a point's velocity after the
                                     * step in the last sweep (a bound: |dv| + |dw| reach) */
     int max_sweeps;

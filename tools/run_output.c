@@ -47,7 +47,7 @@ static cJSON *settings_json(const rs_scenario *sc)
     cJSON_AddNumberToObject(o, "contact_stiffness_npm", s->contact_stiffness);
     cJSON_AddNumberToObject(o, "contact_damping_nspm", s->contact_damping);
     cJSON_AddNumberToObject(o, "contact_correction_speed_mps", s->contact_correction_speed);
-    static const char *const overlaps[] = {"speed", "position"};
+    static const char *const overlaps[] = {"speed", "position", "separation"};
     cJSON_AddStringToObject(o, "overlap_correction", overlaps[s->overlap_correction]);
     cJSON_AddNumberToObject(o, "overlap_allowance_m", s->overlap_allowance);
     static const char *const joinings[] = {"frictionless", "contact", "region"};
