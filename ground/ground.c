@@ -48,12 +48,13 @@ static double norm3(const double a[3])
  * The default ground */
 
 static void set_surface(rs_surface *surface, const char *name, double friction_scale,
-                        double restitution_scale)
+                        double restitution_scale, bool yields)
 {
     memset(surface, 0, sizeof *surface);
     strncpy(surface->name, name, sizeof surface->name - 1);
     surface->friction_scale = friction_scale;
     surface->restitution_scale = restitution_scale;
+    surface->yields = yields;
 }
 
 void rs_ground_default(rs_ground *ground)
@@ -65,15 +66,15 @@ void rs_ground_default(rs_ground *ground)
      * engineering estimates relative to dry asphalt, not measurements; scenarios that depend
      * on them should redefine them (ground.surfaces) from site data. */
     /* Reference surface. */
-    set_surface(&ground->surfaces[0], "asphalt", 1.0, 1.0);
+    set_surface(&ground->surfaces[0], "asphalt", 1.0, 1.0, false);
     /* Reconstruction references quote similar drag factors for a vehicle sliding on its side or
      * roof on asphalt and on concrete (about 0.4-0.5 of its weight), and both are rigid next to
      * a car body: taken equal to asphalt. Estimate. */
-    set_surface(&ground->surfaces[1], "concrete", 1.0, 1.0);
+    set_surface(&ground->surfaces[1], "concrete", 1.0, 1.0, false);
     /* Grass: quoted side/roof drag factors of about 0.3-0.35 against 0.4-0.5 on asphalt give
      * about 0.7 for friction; the turf and the soil under it give way, so impacts return less
      * energy: 0.8 is an estimate, not a measurement. */
-    set_surface(&ground->surfaces[2], "grass", 0.7, 0.8);
+    set_surface(&ground->surfaces[2], "grass", 0.7, 0.8, true);
     /* Soil or dirt: a part landing on soil digs in and ploughs a furrow, so it meets more
      * resistance along the ground than on pavement, not less: soil-tripped and soil-rolled
      * vehicles decelerate at least as hard as those on pavement (the 48 mph Yukon and the 43 mph
@@ -81,7 +82,7 @@ void rs_ground_default(rs_ground *ground)
      * sweeps of docs/validation.md (1.0 leaves too many runs under the band, 1.4 puts too many
      * above it). Soft soil absorbs more of an impact than turf: 0.6, an estimate (soft-surface
      * rollover tests, e.g. Henry, BYU thesis 2007, are where a calibration should come from). */
-    set_surface(&ground->surfaces[3], "soil", 1.2, 0.6);
+    set_surface(&ground->surfaces[3], "soil", 1.2, 0.6, true);
     ground->surface_count = 4;
     ground->default_surface = 0;
 

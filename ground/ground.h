@@ -40,6 +40,9 @@ typedef struct rs_surface {
     char name[24];                     /* "asphalt", "concrete", "grass", "soil", ... */
     double friction_scale;
     double restitution_scale;
+    bool yields;                       /* gives way under a heavily loaded point (turf, soil),
+                                        * where pavement holds any load: for
+                                        * settings.overlap_correction: ground */
 } rs_surface;
 
 /* A rectangle of the ground plane (x and y ranges) with its surface. Later zones win. */

@@ -37,7 +37,8 @@
  * Zones: `x` and `y` ranges [lo, hi] (each optional: absent is unbounded; lo <= hi) and
  * `surface` (required). A surface: `friction_scale` (>= 0) and `restitution_scale` (0..1;
  * asphalt, the calibration reference, is taken as the hardest), both required for a new
- * surface, either for a redefined one. */
+ * surface, either for a redefined one; `yields` (true or false; false for a new surface):
+ * whether it gives way under a heavily loaded point (settings.overlap_correction: ground). */
 #include "ground/ground.h"
 
 #include <math.h>
@@ -165,6 +166,7 @@ static void read_surfaces(rs_config_reader *reader, const rs_config_node *sectio
         surface->restitution_scale =
             rs_config_quantity_in(reader, node, "restitution_scale", RS_DIM_NONE,
                                   surface->restitution_scale, is_new, 0.0, 1.0);
+        surface->yields = rs_config_bool(reader, node, "yields", surface->yields);
     }
 }
 

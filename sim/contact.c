@@ -18,6 +18,7 @@
 typedef struct contact_point {
     double position[3], normal[3], depth;
     double friction, rolling[3];   /* rolling: a wheel's rolling direction, or zero */
+    bool yields;                   /* its surface gives way (rs_surface.yields) */
     int part, piece;
     int slot;                      /* its place among its part's points kept, 0.. */
 } contact_point;
@@ -87,6 +88,7 @@ static int part_contact_points(const run_context *c, int part, const rs_part_pos
             cp->piece = k;
             const rs_surface *s = rs_ground_surface_at(ground, k, cp->position);
             cp->friction = p->contact.sliding_friction * s->friction_scale;
+            cp->yields = s->yields;
             memset(cp->rolling, 0, sizeof cp->rolling);
             if (p->kind == RS_PART_WHEEL && c->set->free_rolling_wheels) {
                 const double y_axis[3] = {0, 1, 0};
@@ -336,7 +338,6 @@ static void set_up_problem(const run_context *c, const rs_body_state *s, double 
     p->normal_erp = hc * kp / (hc * kp + kd);
     p->normal_cfm = 1.0 / (hc * kp + kd);
     p->max_correcting_speed = seq_max_correcting_speed(c->set);   /* as the ODE world's */
-    p->cap_separation = c->set->overlap_correction == RS_OVERLAP_SEPARATION;
     p->tolerance = SOLVER_TOLERANCE;
     p->max_sweeps = SOLVER_SWEEPS;
     p->point_count = count;
@@ -350,6 +351,8 @@ static void set_up_problem(const run_context *c, const rs_body_state *s, double 
         sp->friction = cp->friction;
         memcpy(sp->rolling, cp->rolling, sizeof sp->rolling);
         sp->rolling_friction = c->set->rolling_resistance;
+        sp->cap_separation = c->set->overlap_correction == RS_OVERLAP_SEPARATION ||
+                             (c->set->overlap_correction == RS_OVERLAP_GROUND && !cp->yields);
         bool warm = c->cone_step[cp->part] == c->run->outcome.steps - 1;
         for (int k = 0; k < 3; k++)
             sp->warm_force[k] = warm ? c->warm_force[cp->part][cp->slot][k] : 0.0;

@@ -110,7 +110,7 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
     double depth = cp->depth > 0.0 ? cp->depth : 0.0;
     double pushout = h_inverse * p->normal_erp * depth;
     double correction = pushout > p->max_correcting_speed ? p->max_correcting_speed : pushout;
-    r->capped = p->cap_separation && pushout > p->max_correcting_speed;
+    r->capped = cp->cap_separation && pushout > p->max_correcting_speed;
     if (r->capped) correction = pushout;   /* the spring in full; the cap on the separation */
     r->cfm[NORMAL] = p->normal_cfm * h_inverse;
     r->cfm[TANGENT1] = r->cfm[TANGENT2] = p->friction_cfm * h_inverse;

@@ -54,6 +54,11 @@ typedef struct rs_contact_solver_point {
     double rolling[3];         /* a free wheel's unit rolling direction (normal to n), or zero */
     double rolling_friction;   /* mu along `rolling` (the rolling resistance) */
     double warm_force[3];      /* world, N: a first guess, the point's force in the step before */
+    /* How max_correcting_speed acts at this point: false, as ODE's (c capped: the spring is
+     * weakened, and a point loaded with more than max_correcting_speed / cfm sinks however deep
+     * it is); true, on the point's separation: the spring's force in full, but never more than
+     * brings the point out at max_correcting_speed. */
+    bool cap_separation;
 } rs_contact_solver_point;
 
 typedef struct rs_contact_problem {
@@ -65,12 +70,7 @@ typedef struct rs_contact_problem {
     /* ODE's soft contact: a normal row's ERP and CFM (h kp / (h kp + kd), 1 / (h kp + kd)), a
      * friction row's CFM, and dWorldSetContactMaxCorrectingVel. */
     double normal_erp, normal_cfm, friction_cfm;
-    double max_correcting_speed;   /* m/s */
-    /* How max_correcting_speed acts: false, as ODE's (c capped: the spring is weakened, and a
-     * point loaded with more than max_correcting_speed / cfm sinks however deep it is); true,
-     * on the point's separation: the spring's force in full, but never more than brings the
-     * point out at max_correcting_speed. */
-    bool cap_separation;
+    double max_correcting_speed;   /* m/s (how it acts: each point's cap_separation) */
     double tolerance;              /* m/s: the largest change of a point's velocity after the
                                     * step in the last sweep (a bound: |dv| + |dw| reach) */
     int max_sweeps;

@@ -159,7 +159,7 @@ static void read_settings(rs_config_reader *rd, const rs_config_node *map, rs_si
     static const char *const slows[] = {"contact", "collision", NULL};
     s->slow_touchdown = (rs_slow_touchdown)rs_config_choice(rd, map, "slow_touchdown", slows,
                                                             d.slow_touchdown, false);
-    static const char *const overlaps[] = {"speed", "position", "separation", NULL};
+    static const char *const overlaps[] = {"speed", "position", "separation", "ground", NULL};
     s->overlap_correction = (rs_overlap_correction)rs_config_choice(
         rd, map, "overlap_correction", overlaps, d.overlap_correction, false);
     s->overlap_allowance = rs_config_quantity_in(rd, map, "overlap_allowance", RS_DIM_LENGTH,

@@ -73,7 +73,7 @@ typedef enum rs_contact_solver { RS_SOLVER_ODE = 0, RS_SOLVER_ROLLSIM } rs_conta
  * at most contact_correction_speed), or, beyond overlap_allowance, by moving the body
  * (sim/overlap.c). */
 typedef enum rs_overlap_correction {
-    RS_OVERLAP_SPEED = 0, RS_OVERLAP_POSITION, RS_OVERLAP_SEPARATION
+    RS_OVERLAP_SPEED = 0, RS_OVERLAP_POSITION, RS_OVERLAP_SEPARATION, RS_OVERLAP_GROUND
 } rs_overlap_correction;
 
 typedef enum rs_point_rule { RS_POINT_DEEPEST = 0, RS_POINT_MIDDLE, RS_POINT_PRESSURE } rs_point_rule;

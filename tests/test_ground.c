@@ -248,10 +248,12 @@ static void test_default_ground(void **state)
     assert_int_equal(ground.surface_count, 4);
     static const char *const names[] = {"asphalt", "concrete", "grass", "soil"};
     static const double scales[4][2] = {{1.0, 1.0}, {1.0, 1.0}, {0.7, 0.8}, {1.2, 0.6}};
+    static const bool yields[4] = {false, false, true, true};   /* pavement holds; turf, soil give */
     for (int i = 0; i < 4; i++) {
         assert_string_equal(ground.surfaces[i].name, names[i]);
         assert_close(ground.surfaces[i].friction_scale, scales[i][0], 0.0);
         assert_close(ground.surfaces[i].restitution_scale, scales[i][1], 0.0);
+        assert_int_equal(ground.surfaces[i].yields, yields[i]);
     }
     assert_string_equal(ground.surfaces[ground.default_surface].name, "asphalt");
 }
@@ -898,7 +900,7 @@ static void test_read_absent_and_empty_sections(void **state)
     "ground:\n"                                                                        /* 1 */ \
     "  surface: grass\n"                                                               /* 2 */ \
     "  surfaces:\n"                                                                    /* 3 */ \
-    "    gravel: {friction_scale: 0.8, restitution_scale: 0.7}\n"                     /* 4 */ \
+    "    gravel: {friction_scale: 0.8, restitution_scale: 0.7, yields: true}\n"       /* 4 */ \
     "    grass: {friction_scale: 0.65}\n"                                              /* 5 */ \
     "  pieces:\n"                                                                      /* 6 */ \
     "    - {name: road, type: plane, normal: [0, 0, 1], offset: 0 m}\n"               /* 7 */ \
@@ -927,6 +929,8 @@ static void test_read_every_piece_type(void **state)
     assert_string_equal(ground.surfaces[4].name, "gravel");
     assert_close(ground.surfaces[4].friction_scale, 0.8, 0.0);
     assert_close(ground.surfaces[4].restitution_scale, 0.7, 0.0);
+    assert_true(ground.surfaces[4].yields);
+    assert_true(ground.surfaces[2].yields);                          /* kept from grass */
     assert_close(ground.surfaces[2].friction_scale, 0.65, 0.0);      /* redefined */
     assert_close(ground.surfaces[2].restitution_scale, 0.8, 0.0);    /* kept */
     assert_string_equal(ground.surfaces[ground.default_surface].name, "grass");
@@ -1141,6 +1145,10 @@ static void test_read_errors(void **state)
                "  surfaces:\n"
                "    mud: {friction_scale: 0.5, restitution_scale: 1.5}\n",
                "ground.surfaces.mud.restitution_scale");
+    read_fails("ground:\n"
+               "  surfaces:\n"
+               "    mud: {friction_scale: 0.5, restitution_scale: 0.5, yields: maybe}\n",
+               "ground.surfaces.mud.yields");
     read_fails("ground:\n"
                "  surfaces:\n"
                "    a: {friction_scale: 1, restitution_scale: 1}\n"

@@ -294,34 +294,42 @@ static void run_default(const char *const *sets, int n, rs_run *run)
  * its roof (about 6.5 kN on each of its roof's points) sinks until more of the roof touches,
  * 8 cm when this was written. With `separation` the spring holds in full and only the speed at
  * which an overlap comes out is capped: it rests at the spring's depth, under 1 cm
- * (m g / (n kp) with n = 3-4 points of 1e6 N/m: 5-7 mm), as with `position`. */
+ * (m g / (n kp) with n = 3-4 points of 1e6 N/m: 5-7 mm), as with `position`. With `ground`
+ * the surface decides: pavement (asphalt, the default ground) holds as with `separation`, soil
+ * (rs_surface.yields) gives way as with `speed`. */
 static void test_overlap_correction_by_separation_holds_the_weight(void **state)
 {
     (void)state;
-    static const char *const modes[3] = {"settings.overlap_correction=speed",
-                                         "settings.overlap_correction=separation",
-                                         "settings.overlap_correction=position"};
-    double rest[3];
-    for (int k = 0; k < 3; k++) {
+    static const char *const modes[5][2] = {
+        {"settings.overlap_correction=speed", "ground.surface=asphalt"},
+        {"settings.overlap_correction=separation", "ground.surface=asphalt"},
+        {"settings.overlap_correction=position", "ground.surface=asphalt"},
+        {"settings.overlap_correction=ground", "ground.surface=asphalt"},
+        {"settings.overlap_correction=ground", "ground.surface=soil"}};
+    double rest[5];
+    for (int k = 0; k < 5; k++) {
         char err[512] = "";
         rs_scenario *sc = scenario_from_text(
             "type: initial\nvehicle: " FORD_SUV "\n"
             "initial: {position: [0 m, 0 m, 1.10 m], roll: 180 deg, pitch: 0 deg, yaw: 0 deg,\n"
             "          velocity: [0 m/s, 0 m/s, 0 m/s], body_rates: [0 rad/s, 0 rad/s, 0 rad/s]}\n"
             "settings: {max_time: 5 s}\n",
-            &modes[k], 1, err, sizeof err);
+            modes[k], 2, err, sizeof err);
         if (!sc) fail_msg("%s", err);
         rs_run run = {0};
         simulate_ok(sc, &run);
         assert_int_equal(run.outcome.rest_orientation, RS_REST_ROOF);
         rest[k] = run.outcome.rest_penetration;
-        print_message("%s: at rest %.4f m into the ground\n", modes[k], rest[k]);
+        print_message("%s, %s: at rest %.4f m into the ground\n", modes[k][0], modes[k][1],
+                      rest[k]);
         rs_run_free(&run);
         free(sc);
     }
     assert_true(rest[0] > 0.03);
     assert_true(rest[1] < 0.01);
     assert_true(rest[2] < 0.01);
+    assert_true(rest[3] < 0.01);
+    assert_true(rest[4] > 0.03);
 }
 
 /* settings.overlap_correction (sim/overlap.c). The default's last impact, the landing on all four

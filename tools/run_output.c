@@ -47,7 +47,7 @@ static cJSON *settings_json(const rs_scenario *sc)
     cJSON_AddNumberToObject(o, "contact_stiffness_npm", s->contact_stiffness);
     cJSON_AddNumberToObject(o, "contact_damping_nspm", s->contact_damping);
     cJSON_AddNumberToObject(o, "contact_correction_speed_mps", s->contact_correction_speed);
-    static const char *const overlaps[] = {"speed", "position", "separation"};
+    static const char *const overlaps[] = {"speed", "position", "separation", "ground"};
     cJSON_AddStringToObject(o, "overlap_correction", overlaps[s->overlap_correction]);
     cJSON_AddNumberToObject(o, "overlap_allowance_m", s->overlap_allowance);
     static const char *const joinings[] = {"frictionless", "contact", "region"};
@@ -87,6 +87,7 @@ static cJSON *settings_json(const rs_scenario *sc)
         cJSON *c = cJSON_AddObjectToObject(surfaces, s_->name);
         cJSON_AddNumberToObject(c, "friction_scale", s_->friction_scale);
         cJSON_AddNumberToObject(c, "restitution_scale", s_->restitution_scale);
+        cJSON_AddBoolToObject(c, "yields", s_->yields);
     }
     if (sc->type == RS_LAUNCH_DOLLY) {
         const rs_dolly_launch *d = &sc->dolly;
