@@ -226,18 +226,29 @@ static void impacts_in_contact(run_context *c, rs_body_state *s)
 
 /* A contact's friction against Coulomb's, |F_t| / (mu N), from the step's feedback: it must be
  * 1 where the point slides and at most 1 where it holds. 1 where there is nothing to hold to it
- * (no friction or no push, a free-rolling wheel) or where it holds within its bound. */
-static double coulomb_ratio(const dJointFeedback *f, const contact_point *cp,
-                            const rs_body_state *after)
+ * (no friction or no push, a free-rolling wheel) or where it holds within its bound (which takes
+ * its slip: coulomb_ratio; bound_ratio is the ratio alone). */
+static double bound_ratio(const dJointFeedback *f, const contact_point *cp)
 {
     double fn = rs_dot(f->f1, cp->normal), ft[3];
     if (!(cp->friction > 0.0) || !(fn > 0.0) || rs_norm(cp->rolling) > 0.0) return 1.0;
     rs_scale_add(f->f1, -fn, cp->normal, ft);
-    double ratio = rs_norm(ft) / (cp->friction * fn);
+    return rs_norm(ft) / (cp->friction * fn);
+}
+
+/* coulomb_ratio's answer for a contact of bound_ratio `ratio` <= 1: 1 where it holds. */
+static double holding_ratio(double ratio, const contact_point *cp, const rs_body_state *after)
+{
     double slip[3];
     point_slip(after, cp, slip);
-    if (ratio <= 1.0 && rs_norm(slip) <= SLIDING_SPEED) return 1.0;
-    return ratio;
+    return rs_norm(slip) <= SLIDING_SPEED ? 1.0 : ratio;
+}
+
+static double coulomb_ratio(const dJointFeedback *f, const contact_point *cp,
+                            const rs_body_state *after)
+{
+    double ratio = bound_ratio(f, cp);
+    return ratio <= 1.0 ? holding_ratio(ratio, cp, after) : ratio;
 }
 
 /* The largest |F_t| / (mu N) of the step's contacts that carry at least 1 % of the weight,
@@ -248,9 +259,12 @@ static void note_friction_past_the_cone(run_context *c, const rs_body_state *aft
     double least = 0.01 * c->sc->vehicle.mass * c->gravity;
     for (int i = 0; i < c->feedback_count; i++) {
         if (!(rs_dot(c->feedback[i].f1, points[i].normal) >= least)) continue;
-        double ratio = coulomb_ratio(&c->feedback[i], &points[i], after);
-        c->run->outcome.friction_cone_max_ratio =
-            fmax(c->run->outcome.friction_cone_max_ratio, ratio);
+        double *largest = &c->run->outcome.friction_cone_max_ratio;
+        double ratio = bound_ratio(&c->feedback[i], &points[i]);
+        /* Within its bound a contact's ratio is at most 1: no news once the largest is 1. */
+        if (ratio <= 1.0 && *largest >= 1.0) continue;
+        if (ratio <= 1.0) ratio = holding_ratio(ratio, &points[i], after);
+        *largest = fmax(*largest, ratio);
     }
 }
 
@@ -448,8 +462,10 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
     }
     note_friction_past_the_cone(c, s, points);
     double forces = contact_work(c, &before, s, h);
+    seq_booking_frame booking;
+    seq_booking_frame_of(&before, &booking);
     for (int i = 0; i < c->feedback_count; i++)
-        seq_book_contact_force(c, points[i].part, &before, points[i].normal, c->feedback[i].f1,
+        seq_book_contact_force(c, points[i].part, &booking, points[i].normal, c->feedback[i].f1,
                                c->feedback[i].t1, h);
     seq_apply_pulses(c, t, h, s, work);
     if (!rollsim) seq_set_state(c, s);

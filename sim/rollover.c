@@ -187,6 +187,7 @@ static int create_world(run_context *c)
     const rs_vehicle *v = &c->sc->vehicle;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) c->inertia[3 * i + j] = v->inertia[i][j];
+    seq_set_inertia_cofactors(c);
     c->world = dWorldCreate();
     c->threading = dThreadingAllocateSelfThreadedImplementation();
     dWorldSetStepThreadingImplementation(c->world, dThreadingImplementationGetFunctions(c->threading),

@@ -56,6 +56,10 @@ typedef struct run_context {
     rs_free_body free_body;                /* ODE's body, turned without ODE in flight */
     double gravity;
     double inertia[9];                     /* vehicle frame, row-major */
+    /* Cramer's rule for I x = b (sim/ground_budget.c): the cross products of inertia's columns
+     * c1 x c2, c2 x c0, c0 x c1 and the determinant c0 . (c1 x c2), made once a run. */
+    double inertia_cofactors[3][3];
+    double inertia_determinant;
     mode mode;
     impact_pulse pulses[MAX_PULSES];
     int pulse_count;
@@ -197,17 +201,32 @@ void seq_finish_outcome(run_context *c, const rs_body_state *s, rs_run_end end);
 
 /* ---- sim/ground_budget.c: where the ground's impulse went --------------------------------- */
 
+/* What booking needs of the state an impulse acts at, made once for all the impulses at it. */
+typedef struct seq_booking_frame {
+    const rs_body_state *state;
+    double rotation[9];   /* the vehicle's, row-major */
+    double along[3];      /* the horizontal velocity's direction, when `moving` */
+    bool moving;          /* the velocity has a horizontal part */
+} seq_booking_frame;
+
+void seq_booking_frame_of(const rs_body_state *s, seq_booking_frame *frame);
 /* Books an impulse (world, N s) the ground gave `part` at state s along `normal`, and the
  * angular velocity it added (world, rad/s). */
 void seq_book_ground_impulse(run_context *c, rs_ground_source source, int part,
                              const rs_body_state *s, const double impulse[3],
                              const double normal[3], const double spin[3]);
+/* The same at the state of `frame`. */
+void seq_book_ground_impulse_at(run_context *c, rs_ground_source source, int part,
+                                const seq_booking_frame *frame, const double impulse[3],
+                                const double normal[3], const double spin[3]);
 /* Books what the impacts in progress gave up to s->time and has not been booked yet. */
 void seq_book_pulses(run_context *c, const rs_body_state *s);
 /* Books a contact joint's force and torque on the body over a step of h: joining while an impact
  * is in progress, sustained contact otherwise. */
-void seq_book_contact_force(run_context *c, int part, const rs_body_state *s,
+void seq_book_contact_force(run_context *c, int part, const seq_booking_frame *frame,
                             const double normal[3], const double force[3],
                             const double torque[3], double h);
+/* Makes inertia_cofactors and inertia_determinant of c->inertia. */
+void seq_set_inertia_cofactors(run_context *c);
 
 #endif
