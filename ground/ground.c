@@ -168,12 +168,17 @@ static void pose_part(posed_part *pp, const rs_part *part, const rs_part_pose *p
         }
 }
 
+/* R^T dir: a world direction in the vehicle frame. */
+static void to_vehicle_direction(const rs_part_pose *pose, const double dir[3], double out[3])
+{
+    const double *r = pose->rotation;
+    for (int i = 0; i < 3; i++) out[i] = r[i] * dir[0] + r[3 + i] * dir[1] + r[6 + i] * dir[2];
+}
+
 static void part_support(const posed_part *pp, const double dir[3], double out[3])
 {
-    const double *r = pp->pose->rotation;
     double local_dir[3], local[3];
-    for (int i = 0; i < 3; i++)
-        local_dir[i] = r[i] * dir[0] + r[3 + i] * dir[1] + r[6 + i] * dir[2];   /* R^T dir */
+    to_vehicle_direction(pp->pose, dir, local_dir);
     rs_part_support(pp->part, local_dir, local);
     to_world(pp->pose, local, out);
 }
@@ -553,6 +558,37 @@ double rs_ground_clearance(const rs_ground *ground, const rs_part *part, const r
         if (d < clearance) clearance = d;
     }
     return clearance;
+}
+
+void rs_ground_clearances(const rs_ground *ground, const rs_part *parts, int count,
+                          const rs_part_pose *pose, double *clearance)
+{
+    bool planes = true;
+    for (int k = 0; k < ground->piece_count && planes; k++)
+        planes = ground->pieces[k].shape == RS_GROUND_PLANE;
+    if (!planes) {
+        for (int i = 0; i < count; i++) clearance[i] = rs_ground_clearance(ground, &parts[i], pose);
+        return;
+    }
+    /* plane_clearance's lowest point along -n, with -n in the vehicle frame made once a piece */
+    rs_support_direction down[RS_GROUND_MAX_PIECES];
+    for (int k = 0; k < ground->piece_count; k++) {
+        const double *n = ground->pieces[k].normal;
+        double minus_n[3] = {-n[0], -n[1], -n[2]}, local_dir[3];
+        to_vehicle_direction(pose, minus_n, local_dir);
+        rs_support_direction_of(local_dir, &down[k]);
+    }
+    for (int i = 0; i < count; i++) {
+        clearance[i] = INFINITY;
+        for (int k = 0; k < ground->piece_count; k++) {
+            const rs_ground_piece *piece = &ground->pieces[k];
+            double local[3], lowest[3];
+            rs_part_support_along(&parts[i], &down[k], local);
+            to_world(pose, local, lowest);
+            double d = dot3(piece->normal, lowest) - piece->offset;
+            if (d < clearance[i]) clearance[i] = d;
+        }
+    }
 }
 
 double rs_ground_piece_clearance(const rs_ground *ground, int piece, const rs_part *part,

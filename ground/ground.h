@@ -79,6 +79,12 @@ void rs_ground_default(rs_ground *ground);
  * hulls the distance between bounding spheres (or exact, if cheaply known). <= 0 when touching. */
 double rs_ground_clearance(const rs_ground *ground, const rs_part *part, const rs_part_pose *pose);
 
+/* rs_ground_clearance of each of `count` parts at one pose, the same bits, with what is the same
+ * for all of them (on a ground of planes: each plane's normal in the vehicle frame, and what the
+ * supports need of it) made once. */
+void rs_ground_clearances(const rs_ground *ground, const rs_part *parts, int count,
+                          const rs_part_pose *pose, double *clearance);
+
 /* The same for one piece (the ground's clearance is the least of its pieces'). */
 double rs_ground_piece_clearance(const rs_ground *ground, int piece, const rs_part *part,
                                  const rs_part_pose *pose);

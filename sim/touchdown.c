@@ -37,8 +37,7 @@ const double *seq_clearances(run_context *c, const rs_body_state *s)
     rs_part_pose pose;
     seq_pose_of(s, &pose);
     const rs_vehicle *v = &c->sc->vehicle;
-    for (int i = 0; i < v->part_count; i++)
-        c->clearance[i] = rs_ground_clearance(&c->sc->ground, &v->parts[i], &pose);
+    rs_ground_clearances(&c->sc->ground, v->parts, v->part_count, &pose, c->clearance);
     c->clearance_state = *s;
     c->clearance_valid = true;
     return c->clearance;

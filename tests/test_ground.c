@@ -291,6 +291,44 @@ static void test_plane_clearance_box_poses(void **state)
     assert_close(rs_ground_clearance(&ground, &box, &pose), -0.2, 1e-12);
 }
 
+/* rs_ground_clearances, which makes each plane's direction once for all the parts, gives the bits
+ * of rs_ground_clearance part by part: on one plane, on two (a tilted one added), and on a ground
+ * with a curb (which takes the part-by-part path), at poses random and square (whose supports
+ * tie). */
+static void test_clearances_of_many_parts_bit_for_bit(void **state)
+{
+    (void)state;
+    rs_part parts[4] = {box_part(0.3, -0.2, 0.1, 0.6, 0.4, 0.3), wheel_part(1.4, 0.8, -0.2, 0.35, 0.1),
+                        wheel_part(-1.4, -0.8, -0.2, 0.33, 0.12), roof_part()};
+    rs_ground grounds[3];
+    rs_ground_default(&grounds[0]);
+    grounds[1] = grounds[0];
+    rs_ground_piece tilted = grounds[1].pieces[0];
+    double n[3] = {0.1, -0.2, 1.0}, length = sqrt(dot3(n, n));
+    for (int k = 0; k < 3; k++) tilted.normal[k] = n[k] / length;
+    tilted.offset = -0.05;
+    grounds[1].pieces[grounds[1].piece_count++] = tilted;
+    grounds[2] = grounds[0];
+    grounds[2].pieces[grounds[2].piece_count++] = curb_piece(0.3);
+    srand(7);
+    for (int g = 0; g < 3; g++)
+        for (int trial = 0; trial < 3000; trial++) {
+            double angle[3];
+            for (int k = 0; k < 3; k++) {
+                double turn = 2.0 * M_PI * rand() / RAND_MAX;
+                angle[k] = trial % 3 == 0 ? 0.5 * M_PI * (rand() % 4) : turn;   /* square, or not */
+            }
+            rs_part_pose pose = make_pose(2.0 * rand() / RAND_MAX, 5.0 * rand() / RAND_MAX,
+                                          1.5 * rand() / RAND_MAX, angle[0], angle[1], angle[2]);
+            double together[4];
+            rs_ground_clearances(&grounds[g], parts, 4, &pose, together);
+            for (int i = 0; i < 4; i++) {
+                double alone = rs_ground_clearance(&grounds[g], &parts[i], &pose);
+                assert_memory_equal(&alone, &together[i], sizeof alone);
+            }
+        }
+}
+
 static void test_plane_clearance_wheel_and_hull(void **state)
 {
     (void)state;
@@ -1206,6 +1244,7 @@ int main(void)
         cmocka_unit_test(test_patch_flat_box_on_plane),
         cmocka_unit_test(test_patch_on_curb_and_bank),
         cmocka_unit_test(test_surface_zones),
+        cmocka_unit_test(test_clearances_of_many_parts_bit_for_bit),
         cmocka_unit_test(test_read_absent_and_empty_sections),
         cmocka_unit_test(test_read_every_piece_type),
         cmocka_unit_test(test_ditch_geometry),

@@ -70,33 +70,49 @@ static double sign_or_zero(double x)
     return x > 0.0 ? 1.0 : x < 0.0 ? -1.0 : 0.0;
 }
 
+void rs_support_direction_of(const double dir[3], rs_support_direction *d)
+{
+    memcpy(d->dir, dir, sizeof d->dir);
+    for (int i = 0; i < 3; i++) d->sign[i] = sign_or_zero(dir[i]);
+    d->planar = hypot(dir[0], dir[2]);
+}
+
 void rs_part_support(const rs_part *part, const double dir[3], double out[3])
 {
+    rs_support_direction d;
+    memcpy(d.dir, dir, sizeof d.dir);
+    if (part->shape == RS_SHAPE_BOX || part->shape == RS_SHAPE_CYLINDER)   /* a hull needs none */
+        rs_support_direction_of(dir, &d);
+    rs_part_support_along(part, &d, out);
+}
+
+void rs_part_support_along(const rs_part *part, const rs_support_direction *d, double out[3])
+{
+    const double *dir = d->dir;
     switch (part->shape) {
     case RS_SHAPE_BOX:
-        for (int i = 0; i < 3; i++)
-            out[i] = part->center[i] + sign_or_zero(dir[i]) * part->half_extents[i];
+        for (int i = 0; i < 3; i++) out[i] = part->center[i] + d->sign[i] * part->half_extents[i];
         return;
     case RS_SHAPE_CYLINDER: {
         /* The rim point farthest along dir's x-z projection, then the end face dir.y points to.
          * dir along the axis: every rim point ties, and the end face's centre is returned. */
-        double planar = hypot(dir[0], dir[2]);
+        double planar = d->planar;
         out[0] = part->center[0];
         out[2] = part->center[2];
         if (planar > 0.0) {
             out[0] += part->radius * dir[0] / planar;
             out[2] += part->radius * dir[2] / planar;
         }
-        out[1] = part->center[1] + sign_or_zero(dir[1]) * part->half_width;
+        out[1] = part->center[1] + d->sign[1] * part->half_width;
         return;
     }
     case RS_SHAPE_HULL: {
         int best = 0;
         double best_dot = -INFINITY;
         for (int i = 0; i < part->vertex_count; i++) {
-            double d = dot3(part->vertices[i], dir);
-            if (d > best_dot) {
-                best_dot = d;
+            double along = dot3(part->vertices[i], dir);
+            if (along > best_dot) {
+                best_dot = along;
                 best = i;
             }
         }

@@ -94,6 +94,18 @@ typedef struct rs_vehicle {
 /* The farthest point of the part along direction dir (vehicle frame; need not be unit). */
 void rs_part_support(const rs_part *part, const double dir[3], double out[3]);
 
+/* A direction made ready for the supports of many parts along it: what rs_part_support works
+ * out of the direction alone (each component's sign, the length of its x-z projection), once. */
+typedef struct rs_support_direction {
+    double dir[3];
+    double sign[3];   /* of each component, 0 for 0 */
+    double planar;    /* hypot(dir[0], dir[2]) */
+} rs_support_direction;
+
+void rs_support_direction_of(const double dir[3], rs_support_direction *d);
+/* rs_part_support(part, d->dir, out), the same bits. */
+void rs_part_support_along(const rs_part *part, const rs_support_direction *d, double out[3]);
+
 /* Points that outline the part: a box's 8 corners, a hull's vertices, a cylinder's two rims
  * (2 x RS_CYLINDER_RIM_POINTS). Returns how many (at most max). For contact patches. */
 int rs_part_points(const rs_part *part, double (*out)[3], int max);
