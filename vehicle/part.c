@@ -3,6 +3,7 @@
 #include "vehicle/vehicle.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <string.h>
 
 #include "vehicle/vehicle_internal.h"
@@ -123,6 +124,20 @@ void rs_part_support_along(const rs_part *part, const rs_support_direction *d, d
     memcpy(out, part->center, sizeof(double[3]));
 }
 
+/* cos and sin of a rim point's angle, 2 pi k / RS_CYLINDER_RIM_POINTS, from libm once a process
+ * (contact patches ask for rims every step). */
+static double rim_cos[RS_CYLINDER_RIM_POINTS], rim_sin[RS_CYLINDER_RIM_POINTS];
+static pthread_once_t rim_once = PTHREAD_ONCE_INIT;
+
+static void make_rim(void)
+{
+    for (int k = 0; k < RS_CYLINDER_RIM_POINTS; k++) {
+        double angle = 2.0 * M_PI * k / RS_CYLINDER_RIM_POINTS;
+        rim_cos[k] = cos(angle);
+        rim_sin[k] = sin(angle);
+    }
+}
+
 int rs_part_points(const rs_part *part, double (*out)[3], int max)
 {
     int n = 0;
@@ -134,13 +149,13 @@ int rs_part_points(const rs_part *part, double (*out)[3], int max)
                             ((corner >> i) & 1 ? 1.0 : -1.0) * part->half_extents[i];
         return n;
     case RS_SHAPE_CYLINDER:
+        pthread_once(&rim_once, make_rim);
         for (int side = 0; side < 2; side++) {
             double y = part->center[1] + (side ? -1.0 : 1.0) * part->half_width;
             for (int k = 0; k < RS_CYLINDER_RIM_POINTS && n < max; k++, n++) {
-                double angle = 2.0 * M_PI * k / RS_CYLINDER_RIM_POINTS;
-                out[n][0] = part->center[0] + part->radius * cos(angle);
+                out[n][0] = part->center[0] + part->radius * rim_cos[k];
                 out[n][1] = y;
-                out[n][2] = part->center[2] + part->radius * sin(angle);
+                out[n][2] = part->center[2] + part->radius * rim_sin[k];
             }
         }
         return n;
