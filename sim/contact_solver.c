@@ -44,6 +44,7 @@ typedef struct point_rows {
     double mu_inverse[2];         /* 1 / mu (0 for a mu of 0) */
     double force[3];              /* lambda: N, t1 and t2 components, N */
     double slide_step;            /* 1 / the largest eigenvalue of `scaled` */
+    bool both_ways;               /* mu > 0 along t1 and along t2 */
 } point_rows;
 
 /* The body's velocity, per second: what it would do without its contacts (free_motion). */
@@ -132,6 +133,7 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
     r->mu[0] = rolling ? cp->rolling_friction : cp->friction;
     r->mu[1] = cp->friction;
     for (int k = 0; k < 2; k++) r->mu_inverse[k] = r->mu[k] > 0.0 ? 1.0 / r->mu[k] : 0.0;
+    r->both_ways = r->mu[0] > 0.0 && r->mu[1] > 0.0;
     for (int k = 0; k < 3; k++) {
         rs_cross(arm, r->direction[k], r->moment[k]);
         padded_times(frame->inverse_inertia, r->moment[k], r->turning[k]);
@@ -211,17 +213,17 @@ static void clamp_to_cone(const point_rows *r, double force[3])
 static void solve_tangential(const point_rows *r, const double slip[2], double tangential[2])
 {
     double N = r->force[NORMAL], mu1 = r->mu[0], mu2 = r->mu[1];
-    double G[2][2] = {{r->block[1][1], r->block[1][2]}, {r->block[2][1], r->block[2][2]}};
     double old[2] = {r->force[TANGENT1], r->force[TANGENT2]};
     /* q: the slip at zero tangential force */
-    double q[2] = {slip[0] - G[0][0] * old[0] - G[0][1] * old[1],
-                   slip[1] - G[1][0] * old[0] - G[1][1] * old[1]};
+    const double (*block)[3] = r->block;   /* G[a][b] is block[1 + a][1 + b] */
+    double q[2] = {slip[0] - block[1][1] * old[0] - block[1][2] * old[1],
+                   slip[1] - block[2][1] * old[0] - block[2][2] * old[1]};
     tangential[0] = tangential[1] = 0.0;
     if (!(N > 0.0)) return;
-    if (!(mu1 > 0.0) || !(mu2 > 0.0)) {   /* one direction only, or none */
+    if (!r->both_ways) {   /* one direction only, or none */
         int k = mu1 > 0.0 ? 0 : 1;
         if (!(r->mu[k] > 0.0)) return;
-        double f = -q[k] / G[k][k], bound = r->mu[k] * N;
+        double f = -q[k] / block[1 + k][1 + k], bound = r->mu[k] * N;
         tangential[k] = f > bound ? bound : (f < -bound ? -bound : f);
         return;
     }

@@ -16,7 +16,7 @@
  * sinks through the ground. */
 bool seq_part_active(const run_context *c, int part, double clearance)
 {
-    if (!seq_over_duration(c->set)) return true;
+    if (c->pulse_count == 0 || !seq_over_duration(c->set)) return true;   /* no impact going on */
     /* A structure crushes only so far: deeper, the ground stops it (bottoming: end; with arrest
      * the impact itself stops it, arrest_impact). */
     if (c->set->bottoming == RS_BOTTOMING_END &&
