@@ -16,20 +16,8 @@
 
 enum { NORMAL, TANGENT1, TANGENT2 };
 
-/* Four doubles in one value (GCC's and clang's vector extension; two SSE2 registers on x86-64):
- * a sweep does the same arithmetic for a point's three rows, or for a vector's three components,
- * side by side, each lane the same operations in the same order as the scalar code it replaces
- * (the fourth lane is padding, zero). */
-typedef double lanes __attribute__((vector_size(4 * sizeof(double))));
-
 /* A point's three rows, as step.cpp's stage 2 builds them. */
 typedef struct point_rows {
-    /* What a sweep reads, laid out for the lanes: row k of J in lane k of the columns (J u for
-     * the three rows at once), and each row's linear and angular parts of M^-1 J^T as a vector
-     * (u's update, one row at a time as add_to_motion makes it). */
-    lanes direction_column[3], moment_column[3];   /* lane k: direction[k][j], moment[k][j] */
-    lanes direction_row[3], turning_row[3];         /* lanes j: direction[k][j], turning[k][j] */
-    lanes rhs_lanes, cfm_lanes;                     /* lane k: rhs[k], cfm[k] */
     double direction[3][3];       /* J's linear part: n, t1, t2 */
     double moment[3][3];          /* J's angular part: arm x direction */
     double turning[3][3];         /* I^-1 (arm x direction): M^-1 J^T's angular part */
@@ -52,10 +40,6 @@ typedef struct body_motion {
     double linear[3], angular[3];
 } body_motion;
 
-/* u = M^-1 J^T lambda, per second, in lanes 0-2 (lane 3 stays zero). */
-typedef struct motion_lanes {
-    lanes linear, angular;
-} motion_lanes;
 
 rs_contact_problem rs_default_contact_problem(void)
 {
@@ -164,25 +148,15 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
         for (int b = 0; b < 2; b++) r->scaled[a][b] = r->mu[a] * r->block[1 + a][1 + b] * r->mu[b];
     double s00 = r->scaled[0][0], s01 = r->scaled[0][1], s11 = r->scaled[1][1];
     r->slide_step = 1.0 / (0.5 * (s00 + s11) + sqrt(0.25 * (s00 - s11) * (s00 - s11) + s01 * s01));
-    for (int j = 0; j < 3; j++)
-        for (int k = 0; k < 4; k++) {
-            r->direction_column[j][k] = k < 3 ? r->direction[k][j] : 0.0;
-            r->moment_column[j][k] = k < 3 ? r->moment[k][j] : 0.0;
-            r->direction_row[j][k] = k < 3 ? r->direction[j][k] : 0.0;
-            r->turning_row[j][k] = k < 3 ? r->turning[j][k] : 0.0;
-        }
-    r->rhs_lanes = (lanes){r->rhs[0], r->rhs[1], r->rhs[2], 0.0};
-    r->cfm_lanes = (lanes){r->cfm[0], r->cfm[1], r->cfm[2], 0.0};
 }
 
 /* The velocity change, per second, that a change of a point's force makes: u += M^-1 J^T d. */
 static void add_to_motion(const point_rows *r, const double change[3], double inverse_mass,
-                          motion_lanes *u)
+                          body_motion *u)
 {
-    /* rs_scale_add's u + s d, lane by lane. */
     for (int k = 0; k < 3; k++) {
-        u->linear = u->linear + change[k] * inverse_mass * r->direction_row[k];
-        u->angular = u->angular + change[k] * r->turning_row[k];
+        rs_scale_add(u->linear, change[k] * inverse_mass, r->direction[k], u->linear);
+        rs_scale_add(u->angular, change[k], r->turning[k], u->angular);
     }
 }
 
@@ -244,17 +218,12 @@ static void solve_tangential(const point_rows *r, const double slip[2], double t
 }
 
 /* One Gauss-Seidel step on a point's block. */
-static void relax_point(point_rows *r, double inverse_mass, motion_lanes *u)
+static void relax_point(point_rows *r, double inverse_mass, body_motion *u)
 {
-    double change[3] = {0.0, 0.0, 0.0};
-    /* Each lane k: rs_dot(direction[k], u.linear) + rs_dot(moment[k], u.angular) +
-     * cfm[k] force[k] - rhs[k], the same operations in the same order. */
-    lanes force = {r->force[0], r->force[1], r->force[2], 0.0};
-    lanes linear = r->direction_column[0] * u->linear[0] + r->direction_column[1] * u->linear[1] +
-                   r->direction_column[2] * u->linear[2];
-    lanes angular = r->moment_column[0] * u->angular[0] + r->moment_column[1] * u->angular[1] +
-                    r->moment_column[2] * u->angular[2];
-    lanes w = linear + angular + r->cfm_lanes * force - r->rhs_lanes;
+    double w[3], change[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < 3; k++)
+        w[k] = rs_dot(r->direction[k], u->linear) + rs_dot(r->moment[k], u->angular) +
+               r->cfm[k] * r->force[k] - r->rhs[k];
     double normal = r->force[NORMAL] - w[NORMAL] * r->normal_inverse;
     if (!(normal > 0.0)) normal = 0.0;
     change[NORMAL] = normal - r->force[NORMAL];
@@ -272,11 +241,12 @@ static void relax_point(point_rows *r, double inverse_mass, motion_lanes *u)
 /* A bound on the change of any point's velocity per second, within `reach` of the CG, between
  * two motions: the forces that differ only by what cancels out on the body (two points pushing
  * against each other, the null space of J^T, where Gauss-Seidel drifts slowly) change nothing. */
-static double motion_change(const motion_lanes *a, const motion_lanes *b, double reach)
+static double motion_change(const body_motion *a, const body_motion *b, double reach)
 {
-    lanes linear = a->linear - b->linear, angular = a->angular - b->angular;
-    double l[3] = {linear[0], linear[1], linear[2]}, w[3] = {angular[0], angular[1], angular[2]};
-    return rs_norm(l) + rs_norm(w) * reach;
+    double linear[3], angular[3];
+    rs_sub(a->linear, b->linear, linear);
+    rs_sub(a->angular, b->angular, angular);
+    return rs_norm(linear) + rs_norm(angular) * reach;
 }
 
 /* The forces, from the points' first guesses, swept until no point's velocity after the step
@@ -284,7 +254,7 @@ static double motion_change(const motion_lanes *a, const motion_lanes *b, double
 static void solve_forces(const rs_contact_problem *p, point_rows *rows, double inverse_mass,
                          rs_contact_solution *s)
 {
-    motion_lanes u = {{0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}};
+    body_motion u = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
     for (int i = 0; i < p->point_count; i++) {
         point_rows *r = &rows[i];
         for (int k = 0; k < 3; k++) r->force[k] = rs_dot(r->direction[k], p->points[i].warm_force);
@@ -300,7 +270,7 @@ static void solve_forces(const rs_contact_problem *p, point_rows *rows, double i
     s->converged = false;
     s->change = INFINITY;
     for (s->sweeps = 0; s->sweeps < p->max_sweeps && !s->converged;) {
-        motion_lanes before = u;
+        body_motion before = u;
         for (int i = 0; i < p->point_count; i++) relax_point(&rows[i], inverse_mass, &u);
         s->sweeps++;
         s->change = motion_change(&before, &u, reach) * p->step;
