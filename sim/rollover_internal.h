@@ -19,6 +19,8 @@
 
 #include <ode/ode.h>   /* the run's ODE world lives in run_context */
 #include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "sim/free_body.h"
@@ -120,11 +122,27 @@ typedef struct contact_geometry {
 _Static_assert(sizeof(rs_body_state) == 14 * sizeof(double),
                "rs_body_state is its time and then its motion, 13 doubles, unpadded");
 
+/* Whether the first `count` doubles of a's and b's motion (from the position on: 3 the position,
+ * 7 the pose, 13 the whole motion) have the same bits: memcmp's answer, inline (these caches ask
+ * several times a step, and libc's memcmp is a call). */
+static inline bool seq_same_doubles(const rs_body_state *a, const rs_body_state *b, int count)
+{
+    const unsigned char *pa = (const unsigned char *)a + offsetof(rs_body_state, position);
+    const unsigned char *pb = (const unsigned char *)b + offsetof(rs_body_state, position);
+    for (int i = 0; i < count; i++) {
+        uint64_t x, y;
+        memcpy(&x, pa + i * sizeof x, sizeof x);
+        memcpy(&y, pb + i * sizeof y, sizeof y);
+        if (x != y) return false;
+    }
+    return true;
+}
+
 /* Whether a and b are the same motion (position, orientation, velocities) bit for bit; the time
  * is not compared. */
 static inline bool seq_same_motion(const rs_body_state *a, const rs_body_state *b)
 {
-    return memcmp(a->position, b->position, 13 * sizeof(double)) == 0;
+    return seq_same_doubles(a, b, 13);
 }
 
 void seq_get_state(const run_context *c, double time, rs_body_state *s);

@@ -30,9 +30,7 @@ bool seq_part_active(const run_context *c, int part, double clearance)
 /* Each part's clearance to the ground at s, computed once per pose. */
 const double *seq_clearances(run_context *c, const rs_body_state *s)
 {
-    if (c->clearance_valid &&
-        memcmp(c->clearance_state.position, s->position, sizeof s->position) == 0 &&
-        memcmp(c->clearance_state.orientation, s->orientation, sizeof s->orientation) == 0)
+    if (c->clearance_valid && seq_same_doubles(&c->clearance_state, s, 7))   /* the same pose */
         return c->clearance;
     rs_part_pose pose;
     seq_pose_of(s, &pose);
