@@ -58,14 +58,10 @@ rs_contact_problem rs_default_contact_problem(void)
 /* dMultiply0_331 with rollsim's vectors: out = M v for ODE's padded 3x4 M. */
 static void padded_times(const dMatrix3 M, const double v[3], double out[3])
 {
-    /* dMultiply0_331's dot products, written straight to out (its result copied from a
-     * temporary was read back before its stores were done: a stall each time). */
-    double x = M[0] * v[0] + M[1] * v[1] + M[2] * v[2];
-    double y = M[4] * v[0] + M[5] * v[1] + M[6] * v[2];
-    double z = M[8] * v[0] + M[9] * v[1] + M[10] * v[2];
-    out[0] = x;
-    out[1] = y;
-    out[2] = z;
+    /* dMultiply0_331's dot products (dCalcVectorDot3 of each padded row), written straight to
+     * out, which is never v here: its result copied from a temporary was read back before its
+     * stores were done, a stall each time. */
+    for (int i = 0; i < 3; i++) out[i] = rs_dot(M + 4 * i, v);
 }
 
 /* The tangents of a point: a free wheel's rolling direction and n x it; else dPlaneSpace's. */
