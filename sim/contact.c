@@ -264,7 +264,9 @@ static void note_friction_past_the_cone(run_context *c, const rs_body_state *aft
         /* Within its bound a contact's ratio is at most 1: no news once the largest is 1. */
         if (ratio <= 1.0 && *largest >= 1.0) continue;
         if (ratio <= 1.0) ratio = holding_ratio(ratio, &points[i], after);
-        *largest = fmax(*largest, ratio);
+        /* fmax's answer without its call: the largest starts at +0, a ratio is never -0, and a
+         * NaN one is passed over by both. */
+        if (ratio > *largest) *largest = ratio;
     }
 }
 
