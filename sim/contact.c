@@ -336,7 +336,9 @@ _Static_assert(MAX_CONTACTS <= RS_CONTACT_SOLVER_MAX_POINTS, "a step's points fi
 
 /* The contact problem of the step from s: ODE's soft terms for the step, the points' friction
  * as add_contact_joint gives it to ODE, each point's first guess its force in the step before
- * (none for a part that was not in it). */
+ * (none for a part that was not in it), carried on by its change over the step before that
+ * when the part was in both: the loads move steadily as the vehicle rolls, and a first guess
+ * on their trend leaves the solver about a fifth fewer relaxations (docs/performance.md). */
 static void set_up_problem(const run_context *c, const rs_body_state *s, double h,
                            const contact_point *points, int count, rs_contact_problem *p,
                            rs_contact_solver_point solver_points[MAX_CONTACTS])
@@ -366,8 +368,11 @@ static void set_up_problem(const run_context *c, const rs_body_state *s, double 
         memcpy(sp->rolling, cp->rolling, sizeof sp->rolling);
         sp->rolling_friction = c->set->rolling_resistance;
         bool warm = c->cone_step[cp->part] == c->run->outcome.steps - 1;
+        bool trend = warm && c->warm_steps[cp->part] >= 2;
+        const double *last = c->warm_force[cp->part][cp->slot];
+        const double *before = c->warm_force_before[cp->part][cp->slot];
         for (int k = 0; k < 3; k++)
-            sp->warm_force[k] = warm ? c->warm_force[cp->part][cp->slot][k] : 0.0;
+            sp->warm_force[k] = !warm ? 0.0 : trend ? last[k] + (last[k] - before[k]) : last[k];
     }
 }
 
@@ -385,11 +390,15 @@ static void solve_in_one(run_context *c, const rs_body_state *s, double h,
     (void)status;
     c->feedback_count = count;
     for (int i = 0; i < count; i++) {
+        int part = points[i].part, slot = points[i].slot;
         memcpy(c->feedback[i].f1, solution.force[i], 3 * sizeof(double));
         memcpy(c->feedback[i].t1, solution.torque[i], 3 * sizeof(double));
-        memcpy(c->warm_force[points[i].part][points[i].slot], solution.force[i],
-               3 * sizeof(double));
-        c->cone_step[points[i].part] = c->run->outcome.steps;
+        if (slot == 0)   /* a part's first point: its run of steps goes on, or starts */
+            c->warm_steps[part] =
+                c->cone_step[part] == c->run->outcome.steps - 1 ? c->warm_steps[part] + 1 : 1;
+        memcpy(c->warm_force_before[part][slot], c->warm_force[part][slot], 3 * sizeof(double));
+        memcpy(c->warm_force[part][slot], solution.force[i], 3 * sizeof(double));
+        c->cone_step[part] = c->run->outcome.steps;
     }
     *after = solution.state;
 }

@@ -75,8 +75,13 @@ typedef struct run_context {
     double cone_scale[RS_VEHICLE_MAX_PARTS][CONE_POINTS];
     int cone_step[RS_VEHICLE_MAX_PARTS];
     /* settings.contact_solver: rollsim: each contact point's force (world, N) in the last contact
-     * step, by part and place as cone_scale: the next step's first guess. */
+     * step and in the one before it, by part and place as cone_scale, and how many contact steps
+     * in a row the part has been in (warm_steps, as of the last): the next step's first guess is
+     * the last force, or, after two steps in a row, the last two forces' trend carried one step
+     * on (sim/contact.c). */
     double warm_force[RS_VEHICLE_MAX_PARTS][CONE_POINTS][3];
+    double warm_force_before[RS_VEHICLE_MAX_PARTS][CONE_POINTS][3];
+    int warm_steps[RS_VEHICLE_MAX_PARTS];
     unsigned touching[RS_VEHICLE_MAX_PARTS];   /* bit k: in sustained contact with piece k at the
                                                 * last step */
     double roll;                           /* accumulated roll, rad */

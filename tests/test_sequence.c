@@ -346,10 +346,15 @@ static void test_convergence(void **state)
 
 /* The state hash of the default scenario, stored when the model last changed on purpose: a
  * change here is a change of results (update it only with a note saying why). Last changed:
- * settings.contact_solver: rollsim by default, rollsim's own contact step for the one body,
- * Coulomb's law exact at every point in one solve (issue 10; docs/sequence.md "Sustained contact
- * and rest"). Before it, 4fd56a4a81f9d489: friction_cone: coulomb by default. */
-#define DEFAULT_STATE_HASH 0x7859f049b8f43291ULL
+ * the contact solver's first guess carries each point's force on by its change over the step
+ * before (sim/contact.c, set_up_problem): the same problem solved to the same tolerance from a
+ * nearer start, 26 % fewer relaxations (issue 10; docs/performance.md "Faster on the new
+ * defaults"); the roll distance moved by 1e-5 m, tools/fidelity.py within its noise (band 57.7 ->
+ * 59.1 %, rate > 500 deg/s 70 -> 71 runs). Before it, 7859f049b8f43291: settings.contact_solver:
+ * rollsim by default, rollsim's own contact step for the one body, Coulomb's law exact at every
+ * point in one solve (docs/sequence.md "Sustained contact and rest"); before that,
+ * 4fd56a4a81f9d489: friction_cone: coulomb by default. */
+#define DEFAULT_STATE_HASH 0x512ace524947fcedULL
 
 static void test_determinism(void **state)
 {
