@@ -53,7 +53,8 @@ typedef struct rs_contact_solver_point {
     double friction;           /* mu: every way along the ground, or across a free wheel */
     double rolling[3];         /* a free wheel's unit rolling direction (normal to n), or zero */
     double rolling_friction;   /* mu along `rolling` (the rolling resistance) */
-    double warm_force[3];      /* world, N: a first guess, the point's force in the step before */
+    double warm_force[3];      /* world, N: a first guess (the caller's: sim/contact.c carries
+                                * the point's force of the step before on by its trend) */
 } rs_contact_solver_point;
 
 typedef struct rs_contact_problem {
