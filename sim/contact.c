@@ -228,18 +228,29 @@ static void impacts_in_contact(run_context *c, rs_body_state *s)
 
 /* A contact's friction against Coulomb's, |F_t| / (mu N), from the step's feedback: it must be
  * 1 where the point slides and at most 1 where it holds. 1 where there is nothing to hold to it
- * (no friction or no push, a free-rolling wheel) or where it holds within its bound. */
-static double coulomb_ratio(const dJointFeedback *f, const contact_point *cp,
-                            const rs_body_state *after)
+ * (no friction or no push, a free-rolling wheel) or where it holds within its bound (which takes
+ * its slip: coulomb_ratio; bound_ratio is the ratio alone). */
+static double bound_ratio(const dJointFeedback *f, const contact_point *cp)
 {
     double fn = rs_dot(f->f1, cp->normal), ft[3];
     if (!(cp->friction > 0.0) || !(fn > 0.0) || rs_norm(cp->rolling) > 0.0) return 1.0;
     rs_scale_add(f->f1, -fn, cp->normal, ft);
-    double ratio = rs_norm(ft) / (cp->friction * fn);
+    return rs_norm(ft) / (cp->friction * fn);
+}
+
+/* coulomb_ratio's answer for a contact of bound_ratio `ratio` <= 1: 1 where it holds. */
+static double holding_ratio(double ratio, const contact_point *cp, const rs_body_state *after)
+{
     double slip[3];
     point_slip(after, cp, slip);
-    if (ratio <= 1.0 && rs_norm(slip) <= SLIDING_SPEED) return 1.0;
-    return ratio;
+    return rs_norm(slip) <= SLIDING_SPEED ? 1.0 : ratio;
+}
+
+static double coulomb_ratio(const dJointFeedback *f, const contact_point *cp,
+                            const rs_body_state *after)
+{
+    double ratio = bound_ratio(f, cp);
+    return ratio <= 1.0 ? holding_ratio(ratio, cp, after) : ratio;
 }
 
 /* The largest |F_t| / (mu N) of the step's contacts that carry at least 1 % of the weight,
@@ -250,9 +261,14 @@ static void note_friction_past_the_cone(run_context *c, const rs_body_state *aft
     double least = 0.01 * c->sc->vehicle.mass * c->gravity;
     for (int i = 0; i < c->feedback_count; i++) {
         if (!(rs_dot(c->feedback[i].f1, points[i].normal) >= least)) continue;
-        double ratio = coulomb_ratio(&c->feedback[i], &points[i], after);
-        c->run->outcome.friction_cone_max_ratio =
-            fmax(c->run->outcome.friction_cone_max_ratio, ratio);
+        double *largest = &c->run->outcome.friction_cone_max_ratio;
+        double ratio = bound_ratio(&c->feedback[i], &points[i]);
+        /* Within its bound a contact's ratio is at most 1: no news once the largest is 1. */
+        if (ratio <= 1.0 && *largest >= 1.0) continue;
+        if (ratio <= 1.0) ratio = holding_ratio(ratio, &points[i], after);
+        /* fmax's answer without its call: the largest starts at +0, a ratio is never -0, and a
+         * NaN one is passed over by both. */
+        if (ratio > *largest) *largest = ratio;
     }
 }
 
@@ -322,7 +338,9 @@ _Static_assert(MAX_CONTACTS <= RS_CONTACT_SOLVER_MAX_POINTS, "a step's points fi
 
 /* The contact problem of the step from s: ODE's soft terms for the step, the points' friction
  * as add_contact_joint gives it to ODE, each point's first guess its force in the step before
- * (none for a part that was not in it). */
+ * (none for a part that was not in it), carried on by its change over the step before that
+ * when the part was in both: the loads move steadily as the vehicle rolls, and a first guess
+ * on their trend leaves the solver about a fifth fewer relaxations (docs/performance.md). */
 static void set_up_problem(const run_context *c, const rs_body_state *s, double h,
                            const contact_point *points, int count, rs_contact_problem *p,
                            rs_contact_solver_point solver_points[MAX_CONTACTS])
@@ -354,8 +372,11 @@ static void set_up_problem(const run_context *c, const rs_body_state *s, double 
         sp->cap_separation = c->set->overlap_correction == RS_OVERLAP_SEPARATION ||
                              (c->set->overlap_correction == RS_OVERLAP_GROUND && !cp->yields);
         bool warm = c->cone_step[cp->part] == c->run->outcome.steps - 1;
+        bool trend = warm && c->warm_steps[cp->part] >= 2;
+        const double *last = c->warm_force[cp->part][cp->slot];
+        const double *before = c->warm_force_before[cp->part][cp->slot];
         for (int k = 0; k < 3; k++)
-            sp->warm_force[k] = warm ? c->warm_force[cp->part][cp->slot][k] : 0.0;
+            sp->warm_force[k] = !warm ? 0.0 : trend ? last[k] + (last[k] - before[k]) : last[k];
     }
 }
 
@@ -373,11 +394,15 @@ static void solve_in_one(run_context *c, const rs_body_state *s, double h,
     (void)status;
     c->feedback_count = count;
     for (int i = 0; i < count; i++) {
+        int part = points[i].part, slot = points[i].slot;
         memcpy(c->feedback[i].f1, solution.force[i], 3 * sizeof(double));
         memcpy(c->feedback[i].t1, solution.torque[i], 3 * sizeof(double));
-        memcpy(c->warm_force[points[i].part][points[i].slot], solution.force[i],
-               3 * sizeof(double));
-        c->cone_step[points[i].part] = c->run->outcome.steps;
+        if (slot == 0)   /* a part's first point: its run of steps goes on, or starts */
+            c->warm_steps[part] =
+                c->cone_step[part] == c->run->outcome.steps - 1 ? c->warm_steps[part] + 1 : 1;
+        memcpy(c->warm_force_before[part][slot], c->warm_force[part][slot], 3 * sizeof(double));
+        memcpy(c->warm_force[part][slot], solution.force[i], 3 * sizeof(double));
+        c->cone_step[part] = c->run->outcome.steps;
     }
     *after = solution.state;
 }
@@ -452,8 +477,10 @@ static double contact_step(run_context *c, rs_body_state *s, double h, double wo
     }
     note_friction_past_the_cone(c, s, points);
     double forces = contact_work(c, &before, s, h);
+    seq_booking_frame booking;
+    seq_booking_frame_of(&before, &booking);
     for (int i = 0; i < c->feedback_count; i++)
-        seq_book_contact_force(c, points[i].part, &before, points[i].normal, c->feedback[i].f1,
+        seq_book_contact_force(c, points[i].part, &booking, points[i].normal, c->feedback[i].f1,
                                c->feedback[i].t1, h);
     seq_apply_pulses(c, t, h, s, work);
     if (!rollsim) seq_set_state(c, s);

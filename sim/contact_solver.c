@@ -21,7 +21,8 @@ typedef struct point_rows {
     double direction[3][3];       /* J's linear part: n, t1, t2 */
     double moment[3][3];          /* J's angular part: arm x direction */
     double turning[3][3];         /* I^-1 (arm x direction): M^-1 J^T's angular part */
-    double block[3][3];           /* W's diagonal block, plus cfm / h on its diagonal */
+    double block[3][3];           /* W's diagonal block, plus cfm / h on its diagonal; [0][1] and
+                                   * [0][2] are never read, and left 0 */
     double normal_inverse;        /* 1 / block[0][0] */
     bool capped;                  /* cap_separation and the spring would push out faster */
     double capped_rhs;            /* the normal row's rhs for separating at the cap (no cfm) */
@@ -34,11 +35,14 @@ typedef struct point_rows {
     double mu_inverse[2];         /* 1 / mu (0 for a mu of 0) */
     double force[3];              /* lambda: N, t1 and t2 components, N */
     double slide_step;            /* 1 / the largest eigenvalue of `scaled` */
+    bool both_ways;               /* mu > 0 along t1 and along t2 */
 } point_rows;
 
+/* The body's velocity, per second: what it would do without its contacts (free_motion). */
 typedef struct body_motion {
     double linear[3], angular[3];
 } body_motion;
+
 
 rs_contact_problem rs_default_contact_problem(void)
 {
@@ -57,15 +61,17 @@ rs_contact_problem rs_default_contact_problem(void)
 /* dMultiply0_331 with rollsim's vectors: out = M v for ODE's padded 3x4 M. */
 static void padded_times(const dMatrix3 M, const double v[3], double out[3])
 {
-    dVector3 in = {v[0], v[1], v[2], 0.0}, res;
-    dMultiply0_331(res, M, in);
-    memcpy(out, res, 3 * sizeof(double));
+    /* dMultiply0_331's dot products (dCalcVectorDot3 of each padded row), written straight to
+     * out, which is never v here: its result copied from a temporary was read back before its
+     * stores were done, a stall each time. */
+    for (int i = 0; i < 3; i++) out[i] = rs_dot(M + 4 * i, v);
 }
 
 /* The tangents of a point: a free wheel's rolling direction and n x it; else dPlaneSpace's. */
-static void tangent_frame(const rs_contact_solver_point *cp, double t1[3], double t2[3])
+static void tangent_frame(const rs_contact_solver_point *cp, bool rolling, double t1[3],
+                          double t2[3])
 {
-    if (rs_norm(cp->rolling) > 0.0) {
+    if (rolling) {
         memcpy(t1, cp->rolling, 3 * sizeof(double));
         rs_cross(cp->normal, t1, t2);
         return;
@@ -89,6 +95,13 @@ static void free_motion(const rs_contact_problem *p, const rs_free_body_frame *f
         free->angular[k] = turn[k] + p->state.angular_velocity[k] * h_inverse;
 }
 
+/* Entry (a, b) of W's block: J_a M^-1 J_b^T. */
+static double block_entry(const point_rows *r, int a, int b, double inverse_mass)
+{
+    return rs_dot(r->direction[a], r->direction[b]) * inverse_mass +
+           rs_dot(r->moment[a], r->turning[b]);
+}
+
 /* A point's rows: J, M^-1 J^T, the block of W, the right-hand side (contact.cpp's getInfo2 and
  * step.cpp's stage 2). */
 static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *frame,
@@ -98,11 +111,12 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
     double h_inverse = dRecip(p->step), arm[3];
     rs_sub(cp->position, p->state.position, arm);
     memcpy(r->direction[NORMAL], cp->normal, 3 * sizeof(double));
-    tangent_frame(cp, r->direction[TANGENT1], r->direction[TANGENT2]);
     bool rolling = rs_norm(cp->rolling) > 0.0;
+    tangent_frame(cp, rolling, r->direction[TANGENT1], r->direction[TANGENT2]);
     r->mu[0] = rolling ? cp->rolling_friction : cp->friction;
     r->mu[1] = cp->friction;
     for (int k = 0; k < 2; k++) r->mu_inverse[k] = r->mu[k] > 0.0 ? 1.0 / r->mu[k] : 0.0;
+    r->both_ways = r->mu[0] > 0.0 && r->mu[1] > 0.0;
     for (int k = 0; k < 3; k++) {
         rs_cross(arm, r->direction[k], r->moment[k]);
         padded_times(frame->inverse_inertia, r->moment[k], r->turning[k]);
@@ -114,10 +128,11 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
     if (r->capped) correction = pushout;   /* the spring in full; the cap on the separation */
     r->cfm[NORMAL] = p->normal_cfm * h_inverse;
     r->cfm[TANGENT1] = r->cfm[TANGENT2] = p->friction_cfm * h_inverse;
+    r->block[NORMAL][NORMAL] = block_entry(r, NORMAL, NORMAL, inverse_mass);
+    r->block[NORMAL][TANGENT1] = r->block[NORMAL][TANGENT2] = 0.0;
+    for (int a = TANGENT1; a <= TANGENT2; a++)
+        for (int b = 0; b < 3; b++) r->block[a][b] = block_entry(r, a, b, inverse_mass);
     for (int a = 0; a < 3; a++) {
-        for (int b = 0; b < 3; b++)
-            r->block[a][b] = rs_dot(r->direction[a], r->direction[b]) * inverse_mass +
-                             rs_dot(r->moment[a], r->turning[b]);
         r->block[a][a] += r->cfm[a];
         double c = a == NORMAL ? correction : 0.0;
         r->rhs[a] = c * h_inverse - (rs_dot(r->direction[a], free->linear) +
@@ -179,17 +194,17 @@ static void clamp_to_cone(const point_rows *r, double force[3])
 static void solve_tangential(const point_rows *r, const double slip[2], double tangential[2])
 {
     double N = r->force[NORMAL], mu1 = r->mu[0], mu2 = r->mu[1];
-    double G[2][2] = {{r->block[1][1], r->block[1][2]}, {r->block[2][1], r->block[2][2]}};
     double old[2] = {r->force[TANGENT1], r->force[TANGENT2]};
     /* q: the slip at zero tangential force */
-    double q[2] = {slip[0] - G[0][0] * old[0] - G[0][1] * old[1],
-                   slip[1] - G[1][0] * old[0] - G[1][1] * old[1]};
+    const double (*block)[3] = r->block;   /* G[a][b] is block[1 + a][1 + b] */
+    double q[2] = {slip[0] - block[1][1] * old[0] - block[1][2] * old[1],
+                   slip[1] - block[2][1] * old[0] - block[2][2] * old[1]};
     tangential[0] = tangential[1] = 0.0;
     if (!(N > 0.0)) return;
-    if (!(mu1 > 0.0) || !(mu2 > 0.0)) {   /* one direction only, or none */
+    if (!r->both_ways) {   /* one direction only, or none */
         int k = mu1 > 0.0 ? 0 : 1;
         if (!(r->mu[k] > 0.0)) return;
-        double f = -q[k] / G[k][k], bound = r->mu[k] * N;
+        double f = -q[k] / block[1 + k][1 + k], bound = r->mu[k] * N;
         tangential[k] = f > bound ? bound : (f < -bound ? -bound : f);
         return;
     }

@@ -53,7 +53,8 @@ typedef struct rs_contact_solver_point {
     double friction;           /* mu: every way along the ground, or across a free wheel */
     double rolling[3];         /* a free wheel's unit rolling direction (normal to n), or zero */
     double rolling_friction;   /* mu along `rolling` (the rolling resistance) */
-    double warm_force[3];      /* world, N: a first guess, the point's force in the step before */
+    double warm_force[3];      /* world, N: a first guess (the caller's: sim/contact.c carries
+                                * the point's force of the step before on by its trend) */
     /* How max_correcting_speed acts at this point: false, as ODE's (c capped: the spring is
      * weakened, and a point loaded with more than max_correcting_speed / cfm sinks however deep
      * it is); true, on the point's separation: the spring's force in full, but never more than

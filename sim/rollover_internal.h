@@ -20,6 +20,8 @@
 
 #include <ode/ode.h>   /* the run's ODE world lives in run_context */
 #include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "sim/free_body.h"
@@ -57,6 +59,10 @@ typedef struct run_context {
     rs_free_body free_body;                /* ODE's body, turned without ODE in flight */
     double gravity;
     double inertia[9];                     /* vehicle frame, row-major */
+    /* Cramer's rule for I x = b (sim/ground_budget.c): the cross products of inertia's columns
+     * c1 x c2, c2 x c0, c0 x c1 and the determinant c0 . (c1 x c2), made once a run. */
+    double inertia_cofactors[3][3];
+    double inertia_determinant;
     mode mode;
     impact_pulse pulses[MAX_PULSES];
     int pulse_count;
@@ -70,8 +76,13 @@ typedef struct run_context {
     double cone_scale[RS_VEHICLE_MAX_PARTS][CONE_POINTS];
     int cone_step[RS_VEHICLE_MAX_PARTS];
     /* settings.contact_solver: rollsim: each contact point's force (world, N) in the last contact
-     * step, by part and place as cone_scale: the next step's first guess. */
+     * step and in the one before it, by part and place as cone_scale, and how many contact steps
+     * in a row the part has been in (warm_steps, as of the last): the next step's first guess is
+     * the last force, or, after two steps in a row, the last two forces' trend carried one step
+     * on (sim/contact.c). */
     double warm_force[RS_VEHICLE_MAX_PARTS][CONE_POINTS][3];
+    double warm_force_before[RS_VEHICLE_MAX_PARTS][CONE_POINTS][3];
+    int warm_steps[RS_VEHICLE_MAX_PARTS];
     unsigned touching[RS_VEHICLE_MAX_PARTS];   /* bit k: in sustained contact with piece k at the
                                                 * last step */
     double roll;                           /* accumulated roll, rad */
@@ -117,11 +128,27 @@ typedef struct contact_geometry {
 _Static_assert(sizeof(rs_body_state) == 14 * sizeof(double),
                "rs_body_state is its time and then its motion, 13 doubles, unpadded");
 
+/* Whether the first `count` doubles of a's and b's motion (from the position on: 3 the position,
+ * 7 the pose, 13 the whole motion) have the same bits: memcmp's answer, inline (these caches ask
+ * several times a step, and libc's memcmp is a call). */
+static inline bool seq_same_doubles(const rs_body_state *a, const rs_body_state *b, int count)
+{
+    const unsigned char *pa = (const unsigned char *)a + offsetof(rs_body_state, position);
+    const unsigned char *pb = (const unsigned char *)b + offsetof(rs_body_state, position);
+    for (int i = 0; i < count; i++) {
+        uint64_t x, y;
+        memcpy(&x, pa + i * sizeof x, sizeof x);
+        memcpy(&y, pb + i * sizeof y, sizeof y);
+        if (x != y) return false;
+    }
+    return true;
+}
+
 /* Whether a and b are the same motion (position, orientation, velocities) bit for bit; the time
  * is not compared. */
 static inline bool seq_same_motion(const rs_body_state *a, const rs_body_state *b)
 {
-    return memcmp(a->position, b->position, 13 * sizeof(double)) == 0;
+    return seq_same_doubles(a, b, 13);
 }
 
 void seq_get_state(const run_context *c, double time, rs_body_state *s);
@@ -198,17 +225,32 @@ void seq_finish_outcome(run_context *c, const rs_body_state *s, rs_run_end end);
 
 /* ---- sim/ground_budget.c: where the ground's impulse went --------------------------------- */
 
+/* What booking needs of the state an impulse acts at, made once for all the impulses at it. */
+typedef struct seq_booking_frame {
+    const rs_body_state *state;
+    double rotation[9];   /* the vehicle's, row-major */
+    double along[3];      /* the horizontal velocity's direction, when `moving` */
+    bool moving;          /* the velocity has a horizontal part */
+} seq_booking_frame;
+
+void seq_booking_frame_of(const rs_body_state *s, seq_booking_frame *frame);
 /* Books an impulse (world, N s) the ground gave `part` at state s along `normal`, and the
  * angular velocity it added (world, rad/s). */
 void seq_book_ground_impulse(run_context *c, rs_ground_source source, int part,
                              const rs_body_state *s, const double impulse[3],
                              const double normal[3], const double spin[3]);
+/* The same at the state of `frame`. */
+void seq_book_ground_impulse_at(run_context *c, rs_ground_source source, int part,
+                                const seq_booking_frame *frame, const double impulse[3],
+                                const double normal[3], const double spin[3]);
 /* Books what the impacts in progress gave up to s->time and has not been booked yet. */
 void seq_book_pulses(run_context *c, const rs_body_state *s);
 /* Books a contact joint's force and torque on the body over a step of h: joining while an impact
  * is in progress, sustained contact otherwise. */
-void seq_book_contact_force(run_context *c, int part, const rs_body_state *s,
+void seq_book_contact_force(run_context *c, int part, const seq_booking_frame *frame,
                             const double normal[3], const double force[3],
                             const double torque[3], double h);
+/* Makes inertia_cofactors and inertia_determinant of c->inertia. */
+void seq_set_inertia_cofactors(run_context *c);
 
 #endif

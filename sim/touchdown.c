@@ -16,7 +16,7 @@
  * sinks through the ground. */
 bool seq_part_active(const run_context *c, int part, double clearance)
 {
-    if (!seq_over_duration(c->set)) return true;
+    if (c->pulse_count == 0 || !seq_over_duration(c->set)) return true;   /* no impact going on */
     /* A structure crushes only so far: deeper, the ground stops it (bottoming: end; with arrest
      * the impact itself stops it, arrest_impact). */
     if (c->set->bottoming == RS_BOTTOMING_END &&
@@ -30,15 +30,12 @@ bool seq_part_active(const run_context *c, int part, double clearance)
 /* Each part's clearance to the ground at s, computed once per pose. */
 const double *seq_clearances(run_context *c, const rs_body_state *s)
 {
-    if (c->clearance_valid &&
-        memcmp(c->clearance_state.position, s->position, sizeof s->position) == 0 &&
-        memcmp(c->clearance_state.orientation, s->orientation, sizeof s->orientation) == 0)
+    if (c->clearance_valid && seq_same_doubles(&c->clearance_state, s, 7))   /* the same pose */
         return c->clearance;
     rs_part_pose pose;
     seq_pose_of(s, &pose);
     const rs_vehicle *v = &c->sc->vehicle;
-    for (int i = 0; i < v->part_count; i++)
-        c->clearance[i] = rs_ground_clearance(&c->sc->ground, &v->parts[i], &pose);
+    rs_ground_clearances(&c->sc->ground, v->parts, v->part_count, &pose, c->clearance);
     c->clearance_state = *s;
     c->clearance_valid = true;
     return c->clearance;

@@ -3,6 +3,7 @@
 #include "vehicle/vehicle.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <string.h>
 
 #include "vehicle/vehicle_internal.h"
@@ -70,33 +71,49 @@ static double sign_or_zero(double x)
     return x > 0.0 ? 1.0 : x < 0.0 ? -1.0 : 0.0;
 }
 
+void rs_support_direction_of(const double dir[3], rs_support_direction *d)
+{
+    memcpy(d->dir, dir, sizeof d->dir);
+    for (int i = 0; i < 3; i++) d->sign[i] = sign_or_zero(dir[i]);
+    d->planar = hypot(dir[0], dir[2]);
+}
+
 void rs_part_support(const rs_part *part, const double dir[3], double out[3])
 {
+    rs_support_direction d;
+    memcpy(d.dir, dir, sizeof d.dir);
+    if (part->shape == RS_SHAPE_BOX || part->shape == RS_SHAPE_CYLINDER)   /* a hull needs none */
+        rs_support_direction_of(dir, &d);
+    rs_part_support_along(part, &d, out);
+}
+
+void rs_part_support_along(const rs_part *part, const rs_support_direction *d, double out[3])
+{
+    const double *dir = d->dir;
     switch (part->shape) {
     case RS_SHAPE_BOX:
-        for (int i = 0; i < 3; i++)
-            out[i] = part->center[i] + sign_or_zero(dir[i]) * part->half_extents[i];
+        for (int i = 0; i < 3; i++) out[i] = part->center[i] + d->sign[i] * part->half_extents[i];
         return;
     case RS_SHAPE_CYLINDER: {
         /* The rim point farthest along dir's x-z projection, then the end face dir.y points to.
          * dir along the axis: every rim point ties, and the end face's centre is returned. */
-        double planar = hypot(dir[0], dir[2]);
+        double planar = d->planar;
         out[0] = part->center[0];
         out[2] = part->center[2];
         if (planar > 0.0) {
             out[0] += part->radius * dir[0] / planar;
             out[2] += part->radius * dir[2] / planar;
         }
-        out[1] = part->center[1] + sign_or_zero(dir[1]) * part->half_width;
+        out[1] = part->center[1] + d->sign[1] * part->half_width;
         return;
     }
     case RS_SHAPE_HULL: {
         int best = 0;
         double best_dot = -INFINITY;
         for (int i = 0; i < part->vertex_count; i++) {
-            double d = dot3(part->vertices[i], dir);
-            if (d > best_dot) {
-                best_dot = d;
+            double along = dot3(part->vertices[i], dir);
+            if (along > best_dot) {
+                best_dot = along;
                 best = i;
             }
         }
@@ -105,6 +122,20 @@ void rs_part_support(const rs_part *part, const double dir[3], double out[3])
     }
     }
     memcpy(out, part->center, sizeof(double[3]));
+}
+
+/* cos and sin of a rim point's angle, 2 pi k / RS_CYLINDER_RIM_POINTS, from libm once a process
+ * (contact patches ask for rims every step). */
+static double rim_cos[RS_CYLINDER_RIM_POINTS], rim_sin[RS_CYLINDER_RIM_POINTS];
+static pthread_once_t rim_once = PTHREAD_ONCE_INIT;
+
+static void make_rim(void)
+{
+    for (int k = 0; k < RS_CYLINDER_RIM_POINTS; k++) {
+        double angle = 2.0 * M_PI * k / RS_CYLINDER_RIM_POINTS;
+        rim_cos[k] = cos(angle);
+        rim_sin[k] = sin(angle);
+    }
 }
 
 int rs_part_points(const rs_part *part, double (*out)[3], int max)
@@ -118,13 +149,13 @@ int rs_part_points(const rs_part *part, double (*out)[3], int max)
                             ((corner >> i) & 1 ? 1.0 : -1.0) * part->half_extents[i];
         return n;
     case RS_SHAPE_CYLINDER:
+        pthread_once(&rim_once, make_rim);
         for (int side = 0; side < 2; side++) {
             double y = part->center[1] + (side ? -1.0 : 1.0) * part->half_width;
             for (int k = 0; k < RS_CYLINDER_RIM_POINTS && n < max; k++, n++) {
-                double angle = 2.0 * M_PI * k / RS_CYLINDER_RIM_POINTS;
-                out[n][0] = part->center[0] + part->radius * cos(angle);
+                out[n][0] = part->center[0] + part->radius * rim_cos[k];
                 out[n][1] = y;
-                out[n][2] = part->center[2] + part->radius * sin(angle);
+                out[n][2] = part->center[2] + part->radius * rim_sin[k];
             }
         }
         return n;
