@@ -6,7 +6,10 @@
  *   speed^2 / (2 g travel) (issue 9: the published dolly tests 0.42-0.53 g, reconstruction texts
  *   0.36-0.44 g for the roll), and at least three runs in four inside 0.38-0.55 g;
  * - no part is ever deeper in the ground than a wheel's crush depth and a contact step's travel
- *   (0.15 m + 0.10 m), and soil rolls the vehicles at least as far as pavement (they dig in). */
+ *   (0.15 m + 0.10 m), and soil rolls the vehicles at least as far as pavement (they dig in).
+ * And under the default physics, the same runs: every one ends at rest and no impact adds energy,
+ * neither in its planar model ("Is it an impact?") nor through its pulses over dt (an impact is
+ * spent and ends first: docs/sequence.md; 29 of the 364 sweep runs had one before). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -43,11 +46,12 @@ static const char *const k_surfaces[] = {"concrete", "soil"};
 static const double k_speeds_mph[] = {28, 34, 40, 46};
 
 typedef struct sweep_result {
-    int runs, in_band, at_rest;
+    int runs, in_band, at_rest, adding_energy, spent;
     double decel_min, decel_max, deepest, roll_distance_sum;
 } sweep_result;
 
-static void run_one(const char *vehicle, const char *surface, double mph, sweep_result *r)
+static void run_one(const char *vehicle, const char *surface, double mph, bool candidate,
+                    sweep_result *r)
 {
     char text[512], speed[64], ground[64], err[512] = "";
     snprintf(text, sizeof text,
@@ -56,8 +60,8 @@ static void run_one(const char *vehicle, const char *surface, double mph, sweep_
     snprintf(speed, sizeof speed, "launch.speed=%gmph", mph);
     snprintf(ground, sizeof ground, "ground.surface=%s", surface);
     const char *sets[MAX_CANDIDATE + 2];
-    int n = read_candidate(sets);
-    assert_true(n >= 1);
+    int n = candidate ? read_candidate(sets) : 0;
+    assert_true(!candidate || n >= 1);
     sets[n] = speed;
     sets[n + 1] = ground;
     rs_scenario *sc = scenario_from_text(text, sets, n + 2, err, sizeof err);
@@ -78,6 +82,11 @@ static void run_one(const char *vehicle, const char *surface, double mph, sweep_
     r->decel_max = fmax(r->decel_max, decel);
     r->deepest = fmax(r->deepest, o->max_penetration);
     r->roll_distance_sum += o->roll_distance;
+    for (int i = 0; i < run.impact_count; i++) {
+        const rs_impact_record *rec = &run.impacts[i];
+        r->adding_energy += rec->energy_dissipated < 0.0 || rec->result.energy_loss < 0.0;
+        r->spent += rec->spent > 0.0;
+    }
     rs_run_free(&run);
     free(sc);
 }
@@ -85,14 +94,14 @@ static void run_one(const char *vehicle, const char *surface, double mph, sweep_
 static void test_candidate_subset(void **state)
 {
     (void)state;
-    sweep_result all = {0, 0, 0, INFINITY, -INFINITY, 0.0, 0.0};
-    sweep_result per_surface[2] = {{0, 0, 0, INFINITY, -INFINITY, 0.0, 0.0},
-                                   {0, 0, 0, INFINITY, -INFINITY, 0.0, 0.0}};
+    sweep_result all = {0, 0, 0, 0, 0, INFINITY, -INFINITY, 0.0, 0.0};
+    sweep_result per_surface[2] = {{0, 0, 0, 0, 0, INFINITY, -INFINITY, 0.0, 0.0},
+                                   {0, 0, 0, 0, 0, INFINITY, -INFINITY, 0.0, 0.0}};
     for (int v = 0; v < 3; v++)
         for (int s = 0; s < 2; s++)
             for (int k = 0; k < 4; k++) {
-                sweep_result one = {0, 0, 0, INFINITY, -INFINITY, 0.0, 0.0};
-                run_one(k_vehicles[v], k_surfaces[s], k_speeds_mph[k], &one);
+                sweep_result one = {0, 0, 0, 0, 0, INFINITY, -INFINITY, 0.0, 0.0};
+                run_one(k_vehicles[v], k_surfaces[s], k_speeds_mph[k], true, &one);
                 sweep_result *into[2] = {&all, &per_surface[s]};
                 for (int i = 0; i < 2; i++) {
                     into[i]->runs += one.runs;
@@ -114,6 +123,20 @@ static void test_candidate_subset(void **state)
     assert_true(per_surface[1].roll_distance_sum <= 1.05 * per_surface[0].roll_distance_sum);
 }
 
+static void test_default_subset_adds_no_energy(void **state)
+{
+    (void)state;
+    sweep_result all = {0, 0, 0, 0, 0, INFINITY, -INFINITY, 0.0, 0.0};
+    for (int v = 0; v < 3; v++)
+        for (int s = 0; s < 2; s++)
+            for (int k = 0; k < 4; k++)
+                run_one(k_vehicles[v], k_surfaces[s], k_speeds_mph[k], false, &all);
+    print_message("default physics, %d runs: %d at rest, %d impacts adding energy, %d spent\n",
+                  all.runs, all.at_rest, all.adding_energy, all.spent);
+    assert_int_equal(all.at_rest, all.runs);
+    assert_int_equal(all.adding_energy, 0);
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -126,6 +149,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_candidate_subset),
+        cmocka_unit_test(test_default_subset_adds_no_energy),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
