@@ -58,15 +58,6 @@ rs_contact_problem rs_default_contact_problem(void)
     return p;
 }
 
-/* dMultiply0_331 with rollsim's vectors: out = M v for ODE's padded 3x4 M. */
-static void padded_times(const dMatrix3 M, const double v[3], double out[3])
-{
-    /* dMultiply0_331's dot products (dCalcVectorDot3 of each padded row), written straight to
-     * out, which is never v here: its result copied from a temporary was read back before its
-     * stores were done, a stall each time. */
-    for (int i = 0; i < 3; i++) out[i] = rs_dot(M + 4 * i, v);
-}
-
 /* The tangents of a point: a free wheel's rolling direction and n x it; else dPlaneSpace's. */
 static void tangent_frame(const rs_contact_solver_point *cp, bool rolling, double t1[3],
                           double t2[3])
@@ -90,7 +81,7 @@ static void free_motion(const rs_contact_problem *p, const rs_free_body_frame *f
     double h_inverse = dRecip(p->step), turn[3];
     for (int k = 0; k < 3; k++)
         free->linear[k] = external_force[k] * inverse_mass + p->state.velocity[k] * h_inverse;
-    padded_times(frame->inverse_inertia, frame->gyroscopic_torque, turn);
+    rs_padded_times(frame->inverse_inertia, frame->gyroscopic_torque, turn);
     for (int k = 0; k < 3; k++)
         free->angular[k] = turn[k] + p->state.angular_velocity[k] * h_inverse;
 }
@@ -119,7 +110,7 @@ static void build_rows(const rs_contact_problem *p, const rs_free_body_frame *fr
     r->both_ways = r->mu[0] > 0.0 && r->mu[1] > 0.0;
     for (int k = 0; k < 3; k++) {
         rs_cross(arm, r->direction[k], r->moment[k]);
-        padded_times(frame->inverse_inertia, r->moment[k], r->turning[k]);
+        rs_padded_times(frame->inverse_inertia, r->moment[k], r->turning[k]);
     }
     double depth = cp->depth > 0.0 ? cp->depth : 0.0;
     double pushout = h_inverse * p->normal_erp * depth;

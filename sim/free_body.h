@@ -13,6 +13,17 @@
 
 #include <ode/ode.h>
 
+#include "sim/base/vec3.h"
+
+/* dMultiply0_331 with rollsim's vectors: out = M v for ODE's padded 3x4 M (a frame's inertia or
+ * rotation below). dMultiply0_331's dot products (dCalcVectorDot3 of each padded row), written
+ * straight to out, which must not be v: its result copied from a temporary was read back before
+ * its stores were done, a stall each time. */
+static inline void rs_padded_times(const dMatrix3 M, const double v[3], double out[3])
+{
+    for (int i = 0; i < 3; i++) out[i] = rs_dot(M + 4 * i, v);
+}
+
 struct rs_body_state;   /* sim/rollover.h */
 
 /* The body's inertia as ODE holds it: body frame, ODE's padded 3x4 layout. */

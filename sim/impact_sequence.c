@@ -355,16 +355,13 @@ bool seq_pulse_share(const impact_pulse *p, double from, double to, double *over
     return true;
 }
 
-/* Adds pulse p's share of [t, t + h] to s, the pulse ending at `end` (its own end or before);
- * returns the energy it added. Moved and turned as well (ODE turned the body by the angular
- * velocity it had). */
-static double apply_pulse(run_context *c, const impact_pulse *p, double end, double t, double h,
+/* Adds pulse p's share of [t, t + h] to s; returns the energy it added. Moved and turned as well
+ * (ODE turned the body by the angular velocity it had). */
+static double apply_pulse(run_context *c, const impact_pulse *p, double t, double h,
                           rs_body_state *s)
 {
-    impact_pulse until = *p;
-    until.end = end;
     double overlap, displacement, turn[3];
-    if (!seq_pulse_share(&until, t, t + h, &overlap, &displacement)) return 0.0;
+    if (!seq_pulse_share(p, t, t + h, &overlap, &displacement)) return 0.0;
     double before = seq_mechanical_energy(c, s);
     for (int k = 0; k < 3; k++) {
         s->position[k] += p->acceleration[k] * displacement;
@@ -381,7 +378,7 @@ void seq_apply_pulses(run_context *c, double t, double h, rs_body_state *s,
                       double work[MAX_PULSES])
 {
     for (int i = 0; i < c->pulse_count; i++)
-        work[i] = apply_pulse(c, &c->pulses[i], c->pulses[i].end, t, h, s);
+        work[i] = apply_pulse(c, &c->pulses[i], t, h, s);
 }
 
 /* An impact is dissipative: its structure cannot give back more than it took. The spread
@@ -399,7 +396,7 @@ static bool impact_spent(run_context *c, const rs_body_state *s, int impact)
     double work = 0.0;
     for (int i = 0; i < c->pulse_count; i++)
         if (c->pulses[i].impact == impact)
-            work += apply_pulse(c, &c->pulses[i], c->pulses[i].end, s->time, h, &next);
+            work += apply_pulse(c, &c->pulses[i], s->time, h, &next);
     return c->run->impacts[impact].energy_dissipated - SPENT_MARGIN * work < 0.0;
 }
 

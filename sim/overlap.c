@@ -23,42 +23,6 @@
 #define LIFT_SHARE 0.5
 #define SWEEPS 16
 
-/* I^-1 in the world frame, R I_body^-1 R^T (row-major). */
-static void world_inverse_inertia(const run_context *c, const double R[9], double out[9])
-{
-    double body[9], tmp[9];
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) body[3 * i + j] = c->free_body.inverse_inertia[4 * i + j];
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            tmp[3 * i + j] = 0.0;
-            for (int k = 0; k < 3; k++) tmp[3 * i + j] += R[3 * i + k] * body[3 * k + j];
-        }
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            out[3 * i + j] = 0.0;
-            for (int k = 0; k < 3; k++) out[3 * i + j] += tmp[3 * i + k] * R[3 * j + k];
-        }
-}
-
-static void mat_vec(const double M[9], const double v[3], double out[3])
-{
-    for (int i = 0; i < 3; i++) out[i] = M[3 * i] * v[0] + M[3 * i + 1] * v[1] + M[3 * i + 2] * v[2];
-}
-
-/* Turns orientation q (w, x, y, z) by the small world-frame rotation dtheta. */
-static void turn_by(double q[4], const double dtheta[3])
-{
-    double w = q[0], x = q[1], y = q[2], z = q[3];
-    double a = dtheta[0], b = dtheta[1], g = dtheta[2];
-    q[0] += 0.5 * (-a * x - b * y - g * z);
-    q[1] += 0.5 * (a * w + b * z - g * y);
-    q[2] += 0.5 * (-a * z + b * w + g * x);
-    q[3] += 0.5 * (a * y - b * x + g * w);
-    double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    for (int i = 0; i < 4; i++) q[i] /= n;
-}
-
 double seq_lift_out_of_overlap(run_context *c, rs_body_state *s, int count, double (*point)[3],
                                const double (*normal)[3], double *depth)
 {
@@ -70,16 +34,15 @@ double seq_lift_out_of_overlap(run_context *c, rs_body_state *s, int count, doub
         any = any || lift[i] > 0.0;
     }
     if (!any) return 0.0;
-    double R[9], Iinv[9];
-    rs_quat_to_matrix(s->orientation, R);
-    world_inverse_inertia(c, R, Iinv);
+    rs_free_body_frame frame;   /* the world-frame inverse inertia, as the contact step's */
+    rs_free_body_frame_of(&c->free_body, s->orientation, s->angular_velocity, 0.0, &frame);
     double inv_mass = 1.0 / c->sc->vehicle.mass;
     double rn[MAX_CONTACTS][3], Irn[MAX_CONTACTS][3], lambda[MAX_CONTACTS] = {0};
     for (int i = 0; i < count; i++) {
         double arm[3];
         rs_sub(point[i], s->position, arm);
         rs_cross(arm, normal[i], rn[i]);
-        mat_vec(Iinv, rn[i], Irn[i]);
+        rs_padded_times(frame.inverse_inertia, rn[i], Irn[i]);
     }
     double dx[3] = {0, 0, 0}, dtheta[3] = {0, 0, 0};
     for (int sweep = 0; sweep < SWEEPS; sweep++) {
@@ -103,6 +66,6 @@ double seq_lift_out_of_overlap(run_context *c, rs_body_state *s, int count, doub
         rs_scale_add(point[i], 1.0, moved, point[i]);
     }
     for (int i = 0; i < 3; i++) s->position[i] += dx[i];
-    turn_by(s->orientation, dtheta);
+    rs_quat_turn(s->orientation, dtheta);
     return seq_mechanical_energy(c, s) - before;
 }
